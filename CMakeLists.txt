@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+# C is required: PCL's VTK imports an MPI target that needs the C language, and
+# Cyclone's idlc generates C.
+project(cooperrisk VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(COOPERRISK_BUILD_TESTS "Build the test suite" ON)
+option(COOPERRISK_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(CycloneDDS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+find_program(IDLC idlc REQUIRED)
+
+add_library(cooperrisk_warnings INTERFACE)
+target_compile_options(cooperrisk_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(tools)
+
+if(COOPERRISK_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

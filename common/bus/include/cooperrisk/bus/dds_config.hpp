@@ -1,0 +1,54 @@
+#pragma once
+// DDS settings of one process, shared by the Fast DDS and Cyclone DDS buses. Each
+// adapter maps them onto its vendor's configuration (Fast DDS transport
+// descriptors, Cyclone XML); the mapping and the reasons for the defaults are in
+// docs/decisions/0003-dds-settings.md.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cooperrisk::bus {
+
+struct DdsConfig {
+  /// DDS domain id; processes talk only within one domain.
+  std::uint32_t domain_id = 0;
+  /// Network interface name ("lo", "eth0") or IPv4 address to use; "" lets the
+  /// vendor choose (all interfaces for Fast DDS, the best one for Cyclone).
+  std::string network_interface;
+  /// Multicast discovery and data. Off for networks and containers that block it;
+  /// then `peers` must list the hosts to discover.
+  bool multicast = true;
+  /// Unicast discovery peers (IPv4 addresses or host names).
+  std::vector<std::string> peers;
+  /// Socket send and receive buffer sizes. >= 4 MiB so 1 MB risk maps at 10 Hz do
+  /// not overflow the kernel buffers (measured: with defaults a best-effort 1 MB
+  /// stream Cyclone -> Fast DDS lost 22 of 30 samples).
+  std::uint32_t socket_buffer_bytes = 4U * 1024U * 1024U;
+  /// Fast DDS shared-memory transport between processes of one host. Turn it off in
+  /// containers that do not share the IPC namespace (Fast DDS would pick SHM and
+  /// deliver nothing). The Cyclone build of Debian has no shared memory; ignored.
+  bool shared_memory = true;
+  /// Fast DDS shared-memory segment size. The default 512 KiB makes 1 MB samples
+  /// ~12x slower (measured: 12 ms vs 1 ms median).
+  std::uint32_t shared_memory_segment_bytes = 16U * 1024U * 1024U;
+  /// How long a reliable write may block when the writer's history is full.
+  double reliable_write_timeout_s = 1.0;
+  /// Participant name shown by DDS tools; defaults to the node name when empty.
+  std::string participant_name;
+
+  template <class V>
+  void visit_config(V& v) {
+    v("domain_id", domain_id, "DDS domain id (0-232)");
+    v("network_interface", network_interface, "interface name or IPv4 address; empty = vendor default");
+    v("multicast", multicast, "multicast discovery and data");
+    v("peers", peers, "unicast discovery peers (IPv4 addresses or host names)");
+    v("socket_buffer_bytes", socket_buffer_bytes, "socket send/receive buffer size");
+    v("shared_memory", shared_memory, "Fast DDS shared-memory transport on one host");
+    v("shared_memory_segment_bytes", shared_memory_segment_bytes, "Fast DDS SHM segment size");
+    v("reliable_write_timeout_s", reliable_write_timeout_s, "max blocking time of a reliable write");
+    v("participant_name", participant_name, "DDS participant name; empty = node name");
+  }
+};
+
+}  // namespace cooperrisk::bus

@@ -1,0 +1,1 @@
+# The cooperrisk command-line front end.
