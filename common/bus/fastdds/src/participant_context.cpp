@@ -1,0 +1,68 @@
+#include "participant_context.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <stdexcept>
+
+#include "checked_type.hpp"
+#include "participant_setup.hpp"
+
+namespace cooperrisk::bus::fastdds {
+
+namespace dds = eprosima::fastdds::dds;
+
+ParticipantContext::ParticipantContext(const DdsConfig& config, const std::string& node_name)
+    : config_(config) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  // From the factory default, not PARTICIPANT_QOS_DEFAULT: a modified copy of the
+  // constant would drop an XML profile (REFERENCE.md §8).
+  const dds::DomainParticipantQos qos =
+      make_participant_qos(config, node_name, factory->get_default_participant_qos());
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(config.domain_id), qos);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("Fast DDS bus: cannot create a participant on domain " +
+                             std::to_string(config.domain_id) + " for '" + qos.name().to_string() +
+                             "' (transport or interface setup refused)");
+  }
+  publisher_ = participant_->create_publisher(participant_->get_default_publisher_qos());
+  subscriber_ = participant_->create_subscriber(participant_->get_default_subscriber_qos());
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw std::runtime_error("Fast DDS bus: cannot create the publisher/subscriber");
+  }
+}
+
+ParticipantContext::~ParticipantContext() {
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+dds::Topic* ParticipantContext::topic(const detail::TopicSpec& spec) {
+  std::lock_guard lock(mutex_);
+  if (auto it = topics_.find(spec.topic); it != topics_.end()) {
+    if (it->second.first != spec.type) {
+      throw std::runtime_error("Fast DDS bus: topic '" + spec.topic + "' already carries " +
+                               std::string(msg::wire_name(it->second.first)) + ", not " +
+                               std::string(msg::wire_name(spec.type)));
+    }
+    return it->second.second;
+  }
+  const std::string type_name(msg::wire_name(spec.type));
+  if (!registered_types_.contains(spec.type)) {
+    const dds::TypeSupport type = make_type_support(spec.type);
+    if (type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS bus: cannot register type " + type_name);
+    }
+    registered_types_.insert(spec.type);
+  }
+  dds::Topic* topic =
+      participant_->create_topic(spec.topic, type_name, participant_->get_default_topic_qos());
+  if (topic == nullptr) {
+    throw std::runtime_error("Fast DDS bus: cannot create topic '" + spec.topic + "' (" +
+                             type_name + ")");
+  }
+  topics_.emplace(spec.topic, std::make_pair(spec.type, topic));
+  return topic;
+}
+
+}  // namespace cooperrisk::bus::fastdds

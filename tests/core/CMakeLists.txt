@@ -1,0 +1,3 @@
+cooperrisk_add_gtest(core_config_test SOURCES config_test.cpp LIBRARIES cooperrisk_core LABELS unit)
+cooperrisk_add_gtest(core_logging_test SOURCES logging_test.cpp LIBRARIES cooperrisk_core LABELS unit)
+cooperrisk_add_gtest(core_clock_test SOURCES clock_test.cpp LIBRARIES cooperrisk_core LABELS unit)
