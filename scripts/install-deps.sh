@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  g++ cmake ninja-build pkg-config git ca-certificates
+  g++ cmake ninja-build pkg-config git ca-certificates python3
   # DDS: Fast DDS (+ fastddsgen, a Java program) and Cyclone DDS
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   cyclonedds-dev cyclonedds-tools

@@ -20,3 +20,26 @@ cooperrisk_add_gtest(bus_conformance_test SOURCES bus/bus_conformance_test.cpp
                      LIBRARIES cooperrisk_bus_factory LABELS bus)
 cooperrisk_add_gtest(bus_malformed_input_test SOURCES bus/bus_malformed_input_test.cpp
                      LIBRARIES cooperrisk_bus_factory cooperrisk_test_support LABELS bus)
+
+# The two IDL generators agree on every type name (and with the field table).
+add_test(NAME idl_generators_agree_on_type_names
+  COMMAND ${CMAKE_COMMAND}
+    -DIDL=${PROJECT_SOURCE_DIR}/idl/cooperrisk.idl
+    -DFASTDDS_PUBSUB=${PROJECT_BINARY_DIR}/idl/fastdds/cooperriskPubSubTypes.cxx
+    -DCYCLONE_C=${PROJECT_BINARY_DIR}/idl/cyclone/cooperrisk.c
+    -DFIELD_TABLE=${PROJECT_SOURCE_DIR}/common/msg/include/cooperrisk/msg/field_table.hpp
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/idl/check_type_names.cmake)
+set_tests_properties(idl_generators_agree_on_type_names PROPERTIES LABELS unit)
+
+cooperrisk_add_gtest(tools_bus_bench_test SOURCES tools/bus_bench_test.cpp
+                     LIBRARIES cooperrisk_tools LABELS unit)
+
+# System tests: the real executable, real DDS processes on loopback.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME system_demo COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_demo.py
+         $<TARGET_FILE:cooperrisk>)
+add_test(NAME system_bench_bus_every_vendor_pair
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_bench_json.py
+         $<TARGET_FILE:cooperrisk>)
+set_tests_properties(system_demo system_bench_bus_every_vendor_pair PROPERTIES LABELS system
+                     TIMEOUT 600)

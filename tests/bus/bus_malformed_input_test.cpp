@@ -5,7 +5,6 @@
 //     raw by a Fast DDS writer to a Fast DDS and a Cyclone subscriber.
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <memory>
 #include <string>
@@ -100,53 +99,17 @@ INSTANTIATE_TEST_SUITE_P(
              std::string(bus::to_string(info.param.second));
     });
 
-// Little-endian XCDR1 writer for hand-made payloads (alignment from the payload start).
-class CdrWriter {
- public:
-  CdrWriter() : bytes_{0x00, 0x01, 0x00, 0x00} {}  // encapsulation: CDR_LE
-  void u32(std::uint32_t v) { put(&v, 4); }
-  void f64(double v) { put(&v, 8); }
-  void i64(std::int64_t v) { put(&v, 8); }
-  void str(const std::string& s) {
-    u32(static_cast<std::uint32_t>(s.size() + 1));
-    bytes_.insert(bytes_.end(), s.begin(), s.end());
-    bytes_.push_back(0);
-  }
-  const std::vector<std::uint8_t>& bytes() const { return bytes_; }
-
- private:
-  void put(const void* p, std::size_t n) {
-    while ((bytes_.size() - 4) % n != 0) bytes_.push_back(0);
-    const auto* b = static_cast<const std::uint8_t*>(p);
-    bytes_.insert(bytes_.end(), b, b + n);
-  }
-  std::vector<std::uint8_t> bytes_;
-};
-
 // A RiskMap whose header is consistent but whose cells_f32 sequence declares
-// `declared_cells` floats and carries none.
+// `declared_cells` floats (for 1: carries one, 0.5, and an empty cells_u16).
 std::vector<std::uint8_t> risk_map_payload(std::uint32_t declared_cells) {
-  CdrWriter w;
-  w.str("cav1");
-  w.i64(1);    // stamp_ns
-  w.i64(1);    // capture_stamp_ns
-  w.f64(0.0);  // origin_x_m
-  w.f64(0.0);  // origin_y_m
-  w.f64(0.5);  // cell_size_m
-  w.u32(1);    // cols
-  w.u32(1);    // rows
-  w.u32(1);    // step_times_s: one element
-  w.f64(0.0);
-  w.u32(0);    // encoding CELLS_FLOAT32
-  w.f64(1.0);  // scale
-  w.u32(declared_cells);  // cells_f32 length, then (for 1) one float and an empty cells_u16
-  if (declared_cells == 1) {
-    const float cell = 0.5F;
-    std::uint32_t raw = 0;
-    std::memcpy(&raw, &cell, 4);
-    w.u32(raw);
-    w.u32(0);
-  }
+  CdrBuilder w;
+  w.string("cav1").i64(1).i64(1);       // ego_id, stamp_ns, capture_stamp_ns
+  w.f64(0.0).f64(0.0).f64(0.5);         // origin_x_m, origin_y_m, cell_size_m
+  w.u32(1).u32(1);                      // cols, rows
+  w.u32(1).f64(0.0);                    // step_times_s = {0.0}
+  w.u32(0).f64(1.0);                    // encoding CELLS_FLOAT32, scale
+  w.u32(declared_cells);                // cells_f32 length
+  if (declared_cells == 1) w.f32(0.5F).u32(0);
   return w.bytes();
 }
 
@@ -161,7 +124,8 @@ TEST_P(WireMalformed, AbsurdSequenceLengthNeverCrashesAndGoodSamplesStillArrive)
   auto s = sub->subscribe<msg::RiskMap>(topic, QoS::reliable(), [&](const msg::RiskMap& m, const bus::SampleInfo&) {
     got.push_back(m);
   });
-  RawFastDdsWriter raw(config.domain_id, "v2x::RiskMap", topic);
+  RawFastDdsWriter raw({.domain_id = config.domain_id, .topic = topic, .type_name = "v2x::RiskMap",
+                        .keyed = true, .multicast = false});
   ASSERT_TRUE(spin_until({sub.get()}, [&] { return raw.matched() >= 1 && s.status().matched >= 1; }));
 
   ASSERT_TRUE(raw.write(risk_map_payload(1'000'000'000U)));

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <functional>
 #include <string>
@@ -18,12 +19,7 @@ namespace cooperrisk::test {
 /// Loopback only (tests never send traffic off the host), no multicast, one
 /// domain per test process so parallel ctest runs do not see each other.
 inline bus::DdsConfig loopback_dds_config() {
-  bus::DdsConfig c;
-  c.domain_id = 1 + static_cast<std::uint32_t>(::getpid()) % 200;
-  c.network_interface = "127.0.0.1";
-  c.multicast = false;
-  c.peers = {"127.0.0.1"};
-  return c;
+  return bus::loopback_dds_config(1 + static_cast<std::uint32_t>(::getpid()) % 200);
 }
 
 /// "test/<pid>/<suite>.<test>/<suffix>": unique per test and process.
@@ -31,7 +27,7 @@ inline std::string unique_topic(const std::string& suffix) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = std::string(info->test_suite_name()) + "." + info->name();
   for (auto& ch : name) {
-    if (ch == '/') ch = '_';
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';  // portable topic names
   }
   return "test/" + std::to_string(::getpid()) + "/" + name + "/" + suffix;
 }

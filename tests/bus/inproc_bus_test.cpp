@@ -78,6 +78,19 @@ TEST(InProcessBus, TopicTypeMismatchIsAConfigurationError) {
   EXPECT_THROW((void)b.advertise<msg::RiskMap>("x", QoS::reliable()), std::invalid_argument);
 }
 
+TEST(InProcessBus, NonPortableTopicNamesAreRefusedOnEveryBus) {
+  bus::InProcessBus b;
+  EXPECT_TRUE(bus::is_portable_topic_name("v2x/risk_map"));
+  EXPECT_TRUE(bus::is_portable_topic_name("test/123/a_b"));
+  EXPECT_FALSE(bus::is_portable_topic_name("1abc"));
+  for (const char* bad : {"", "a.b", "a-b", "a:b", "a b"}) {
+    EXPECT_THROW((void)b.advertise<msg::Plan>(bad, QoS::reliable()), std::invalid_argument) << bad;
+    EXPECT_THROW((void)b.subscribe<msg::Plan>(bad, QoS::reliable(), [](const auto&, const auto&) {}),
+                 std::invalid_argument)
+        << bad;
+  }
+}
+
 TEST(InProcessBus, LifespanAndDeadlineFollowTheInjectedClock) {
   SimClock clock;
   bus::InProcessBus b(clock);

@@ -7,17 +7,15 @@
 namespace cooperrisk::bus {
 
 std::optional<BusKind> parse_bus_kind(std::string_view name) {
-  if (name == "inproc") return BusKind::kInProcess;
-  if (name == "fastdds") return BusKind::kFastDds;
-  if (name == "cyclone") return BusKind::kCyclone;
+  for (const auto& [kind, kind_name] : enum_names(BusKind{})) {
+    if (kind_name == name) return kind;
+  }
   return std::nullopt;
 }
 
 std::string_view to_string(BusKind kind) {
-  switch (kind) {
-    case BusKind::kInProcess: return "inproc";
-    case BusKind::kFastDds: return "fastdds";
-    case BusKind::kCyclone: return "cyclone";
+  for (const auto& [k, kind_name] : enum_names(BusKind{})) {
+    if (k == kind) return kind_name;
   }
   return "?";
 }

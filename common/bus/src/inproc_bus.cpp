@@ -145,18 +145,27 @@ struct InProcessWriter final : detail::ErasedWriter {
     const TypeOps& ops = type_ops(spec.type);
     Sample sample{ops.copy(message), ops.key(message), 0, state->clock.now_ns(),
                   SystemClock::wall_now_ns()};
+    std::vector<std::shared_ptr<InProcessReader>> immediate;  // Delivery::kReceiveThread
     {
       std::lock_guard lock(state->mutex);
       sample.sequence = state->next_sequence++;
       ++published;
       for (auto& r : state->topics.at(spec.topic).readers) {
-        if (compatible(spec.qos, r->spec.qos)) r->accept(sample);
+        if (!compatible(spec.qos, r->spec.qos)) continue;
+        if (r->spec.delivery == Delivery::kReceiveThread) {
+          ++r->received;
+          immediate.push_back(r);
+        } else {
+          r->accept(sample);
+        }
       }
       if (spec.qos.durability == QoS::Durability::kTransientLocal) {
-        keep(history, std::move(sample), spec.qos);
+        keep(history, sample, spec.qos);
       }
     }
     state->published.notify_all();
+    const SampleInfo info{sample.source_wall_ns, sample.source_wall_ns};
+    for (const auto& r : immediate) r->callback(sample.message.get(), info);
     return true;
   }
 

@@ -3,21 +3,27 @@
 // implemented in-process (inproc_bus.hpp), over Fast DDS and over Cyclone DDS.
 // Nodes take a Bus& and never know which one they run on.
 //
-// Threading: publish() may be called from any thread. Callbacks run only inside
+// Threading: publish() may be called from any thread. Callbacks run inside
 // spin_once(), on the thread that calls it (one thread per bus), so a node needs no
-// locks of its own. Samples wait in the subscription's history (QoS depth per key)
+// locks of its own. A subscription may instead ask for Delivery::kReceiveThread:
+// its callback then runs as soon as a sample arrives, on the bus's receive thread
+// (the DDS listener thread; inside publish() for the in-process bus) — one thread
+// hop less, for latency-critical relays; the callback must be thread-safe. Samples wait in the subscription's history (QoS depth per key)
 // until spin_once() takes them, as in DDS: a slow node sees the latest samples.
 //
 // Every received sample is validated (msg/validate.hpp) before its callback runs;
 // samples that fail, and samples the wire layer could not decode, are dropped,
 // counted in SubscriptionStatus::rejected and reported to the problem callback.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -55,13 +61,43 @@ struct Problem {
 };
 using ProblemCallback = std::function<void(const Problem&)>;
 
+/// Where a subscription's callback runs (see the threading note above).
+enum class Delivery : std::uint8_t {
+  kSpin,           ///< inside spin_once(), on the node's thread (default)
+  kReceiveThread,  ///< at once, on the receive thread; callback must be thread-safe
+};
+
+/// True for topic names every vendor accepts: [A-Za-z_/][A-Za-z0-9_/]* (Cyclone 0.10
+/// refuses '.', '-' and ':'; Fast DDS accepts more). Checked by every bus, so a name
+/// that would break cross-vendor fails the same way in-process.
+[[nodiscard]] inline bool is_portable_topic_name(std::string_view name) {
+  if (name.empty()) return false;
+  const auto ok = [](char c, bool first) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_' || c == '/' ||
+           (!first && c >= '0' && c <= '9');
+  };
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    if (!ok(name[i], i == 0)) return false;
+  }
+  return true;
+}
+
 namespace detail {
+
+/// Throws std::invalid_argument for a topic name that is not portable.
+inline void require_portable_topic_name(const std::string& name) {
+  if (!is_portable_topic_name(name)) {
+    throw std::invalid_argument("topic name '" + name +
+                                "' is not portable across DDS vendors: use [A-Za-z_/][A-Za-z0-9_/]*");
+  }
+}
 
 /// What a bus implementation needs to know to create a writer or reader.
 struct TopicSpec {
   std::string topic;
   msg::MessageType type = msg::MessageType::kAgentInfo;
   QoS qos;
+  Delivery delivery = Delivery::kSpin;
 };
 
 /// Type-erased writer: `message` points to the plain struct of `TopicSpec::type`.
@@ -87,7 +123,7 @@ class ErasedReader {
 
 /// Validation counters shared between a typed subscription and its callback.
 struct ValidationCounters {
-  std::uint64_t rejected = 0;  // touched only on the spinning thread
+  std::atomic<std::uint64_t> rejected{0};
 };
 
 }  // namespace detail
@@ -139,14 +175,18 @@ class Bus {
   /// Creates a publisher of T on `topic`.
   template <msg::Message T>
   [[nodiscard]] Publisher<T> advertise(std::string topic, const QoS& qos = {}) {
-    return Publisher<T>(make_writer({std::move(topic), msg::MessageTraits<T>::type, qos}));
+    detail::require_portable_topic_name(topic);
+    return Publisher<T>(make_writer({std::move(topic), msg::MessageTraits<T>::type, qos, {}}));
   }
 
-  /// Subscribes to `topic`; `callback(const T&, const SampleInfo&)` runs in spin_once().
+  /// Subscribes to `topic`; `callback(const T&, const SampleInfo&)` runs in
+  /// spin_once(), or on the receive thread with Delivery::kReceiveThread.
   template <msg::Message T, class F>
-  [[nodiscard]] Subscription<T> subscribe(std::string topic, const QoS& qos, F callback) {
+  [[nodiscard]] Subscription<T> subscribe(std::string topic, const QoS& qos, F callback,
+                                          Delivery delivery = Delivery::kSpin) {
+    detail::require_portable_topic_name(topic);
     auto counters = std::make_shared<detail::ValidationCounters>();
-    detail::TopicSpec spec{std::move(topic), msg::MessageTraits<T>::type, qos};
+    detail::TopicSpec spec{std::move(topic), msg::MessageTraits<T>::type, qos, delivery};
     auto erased = [this, counters, cb = std::move(callback), topic_name = spec.topic](
                       const void* raw, const SampleInfo& info) {
       const T& message = *static_cast<const T*>(raw);

@@ -1,10 +1,12 @@
 #pragma once
 // The one place a process chooses its bus: `--bus inproc|fastdds|cyclone`.
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "cooperrisk/bus/bus.hpp"
 #include "cooperrisk/bus/dds_config.hpp"
@@ -13,6 +15,26 @@
 namespace cooperrisk::bus {
 
 enum class BusKind : std::uint8_t { kInProcess, kFastDds, kCyclone };
+
+/// Names of the bus kinds in configs and on the command line (config enum names).
+constexpr auto enum_names(BusKind) {
+  return std::array{std::pair{BusKind::kInProcess, std::string_view("inproc")},
+                    std::pair{BusKind::kFastDds, std::string_view("fastdds")},
+                    std::pair{BusKind::kCyclone, std::string_view("cyclone")}};
+}
+
+/// The bus section of every process's config.
+struct BusConfig {
+  /// inproc is for tests and single-process runs only.
+  BusKind kind = BusKind::kCyclone;
+  DdsConfig dds;
+
+  template <class V>
+  void visit_config(V& v) {
+    v("kind", kind, "bus implementation: inproc, fastdds or cyclone");
+    v("dds", dds, "DDS settings (fastdds and cyclone)");
+  }
+};
 
 /// "inproc", "fastdds" or "cyclone"; nullopt for anything else.
 [[nodiscard]] std::optional<BusKind> parse_bus_kind(std::string_view name);

@@ -51,4 +51,15 @@ struct DdsConfig {
   }
 };
 
+/// Settings for processes on one host that must keep their traffic on loopback
+/// (tests, the demo, benchmarks): 127.0.0.1 only, no multicast, this host as peer.
+[[nodiscard]] inline DdsConfig loopback_dds_config(std::uint32_t domain_id) {
+  DdsConfig c;
+  c.domain_id = domain_id;
+  c.network_interface = "127.0.0.1";
+  c.multicast = false;
+  c.peers = {"127.0.0.1"};
+  return c;
+}
+
 }  // namespace cooperrisk::bus

@@ -1,0 +1,45 @@
+# Proves that fastddsgen and idlc produced the same wire type names from the one IDL
+# source, and that the field table (common/msg/field_table.hpp) lists exactly the
+# IDL's structs. Run by ctest as: cmake -DIDL=... -DFASTDDS_PUBSUB=... -DCYCLONE_C=...
+#   -DFIELD_TABLE=... -P check_type_names.cmake
+
+foreach(var IDL FASTDDS_PUBSUB CYCLONE_C FIELD_TABLE)
+  if(NOT EXISTS "${${var}}")
+    message(FATAL_ERROR "${var} file not found: '${${var}}'")
+  endif()
+endforeach()
+
+function(collect out file regex)
+  file(READ "${file}" text)
+  string(REGEX MATCHALL "${regex}" hits "${text}")
+  set(names "")
+  foreach(hit IN LISTS hits)
+    string(REGEX REPLACE "${regex}" "\\1" name "${hit}")
+    list(APPEND names "${name}")
+  endforeach()
+  list(REMOVE_DUPLICATES names)
+  list(SORT names)
+  set(${out} "${names}" PARENT_SCOPE)
+endfunction()
+
+collect(idl_names "${IDL}" "struct[ \t]+([A-Za-z0-9_]+)[ \t]*{")
+collect(fastdds_names "${FASTDDS_PUBSUB}" "setName\\(\"v2x::([A-Za-z0-9_]+)\"\\)")
+collect(cyclone_names "${CYCLONE_C}" "\\.m_typename = \"v2x::([A-Za-z0-9_]+)\"")
+collect(table_names "${FIELD_TABLE}" "  S\\(([A-Za-z0-9_]+), COOPERRISK_FIELDS_")
+
+list(LENGTH idl_names count)
+if(count LESS 20)
+  message(FATAL_ERROR "found only ${count} structs in ${IDL}: '${idl_names}'")
+endif()
+set(failed FALSE)
+foreach(pair "fastddsgen;fastdds_names" "idlc;cyclone_names" "field table;table_names")
+  list(GET pair 0 label)
+  list(GET pair 1 var)
+  if(NOT "${${var}}" STREQUAL "${idl_names}")
+    message(SEND_ERROR "${label} type names differ from the IDL:\n  IDL:   ${idl_names}\n  ${label}: ${${var}}")
+    set(failed TRUE)
+  endif()
+endforeach()
+if(NOT failed)
+  message(STATUS "all ${count} wire types agree (IDL, fastddsgen, idlc, field table): ${idl_names}")
+endif()

@@ -1,0 +1,22 @@
+#!/usr/bin/env python3
+"""System test of the README's main job: `cooperrisk demo --output DIR` exits 0 and
+writes bus_check.json in which every message type crossed every bus pair intact."""
+import json
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+exe = sys.argv[1]
+with tempfile.TemporaryDirectory() as out:
+    run = subprocess.run([exe, "demo", "--output", out], capture_output=True, text=True, timeout=300)
+    print(run.stdout)
+    if run.returncode != 0:
+        sys.exit(f"demo exited {run.returncode}: {run.stderr}")
+    report = json.loads((pathlib.Path(out) / "bus_check.json").read_text())
+    rows = report["crossings"]
+    pairs = {r["pair"] for r in rows}
+    types = {r["type"] for r in rows}
+    bad = [r for r in rows if r["error"] or r["received_equal"] != r["sent"] or r["sent"] == 0]
+    if len(pairs) != 5 or len(types) != 9 or bad or not report["ok"]:
+        sys.exit(f"pairs {sorted(pairs)}, types {sorted(types)}, failed rows {bad}")

@@ -1,0 +1,69 @@
+#pragma once
+// `cooperrisk bench bus`: per-hop latency of our buses, measured the way Cyclone's
+// ddsperf measures its own: ping/pong between two processes, per hop = RTT / 2,
+// with ddsperf run in the same invocation on the same settings for comparison.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cooperrisk/bus/bus.hpp"
+#include "cooperrisk/bus/bus_factory.hpp"
+#include "cooperrisk/bus/dds_config.hpp"
+
+namespace cooperrisk::tools {
+
+/// Percentiles of a latency sample, microseconds.
+struct LatencyStats {
+  std::size_t samples = 0;
+  std::size_t lost = 0;  ///< round trips that timed out
+  double p50_us = 0;
+  double p99_us = 0;
+  double mean_us = 0;
+};
+
+/// Nearest-rank percentile (q in [0, 1]) of `values`; 0 when empty.
+[[nodiscard]] double percentile(std::vector<double> values, double q);
+[[nodiscard]] LatencyStats summarize(const std::vector<double>& values_us, std::size_t lost);
+
+struct PingPongSpec {
+  bus::BusKind local = bus::BusKind::kCyclone;   ///< this process: sends pings
+  bus::BusKind remote = bus::BusKind::kCyclone;  ///< the echo process
+  std::size_t payload_bytes = 1024;              ///< serialized size of one sample (approx.)
+  std::size_t round_trips = 2000;
+  std::size_t warmup = 50;
+  bus::Delivery delivery = bus::Delivery::kSpin;  ///< both ends
+  bus::DdsConfig dds;
+  std::string dds_config_path;  ///< handed to the echo process; empty = loopback settings
+};
+
+/// Runs ping/pong of RiskMap samples against an echo process (echo.hpp). Per-hop
+/// statistics (RTT / 2). Throws std::runtime_error when the peers never match.
+[[nodiscard]] LatencyStats run_ping_pong(const PingPongSpec& spec);
+
+/// One summary line of `ddsperf ping` ("... size 1024 mean 16.7us min ... 50% 16.1us
+/// 90% ... 99% 30.1us max ... cnt 29725"): round-trip figures in microseconds.
+struct DdsperfLine {
+  std::size_t size = 0;
+  double rtt_p50_us = 0;
+  double rtt_p99_us = 0;
+  std::size_t count = 0;
+};
+[[nodiscard]] std::optional<DdsperfLine> parse_ddsperf_line(std::string_view line);
+
+struct DdsperfResult {
+  std::string mode;  ///< "listener" (ddsperf default) or "waitset"
+  std::size_t payload_bytes = 0;
+  std::optional<LatencyStats> per_hop;  ///< nullopt when ddsperf failed
+  std::string error;
+};
+
+/// Runs `ddsperf pong` and `ddsperf ping size S` as two processes for `seconds`
+/// on the Cyclone settings `dds` maps to; per-hop = medians of the per-second
+/// round-trip percentiles / 2 (the first second is dropped as warm-up).
+[[nodiscard]] DdsperfResult run_ddsperf(std::size_t payload_bytes, const std::string& mode,
+                                        double seconds, const bus::DdsConfig& dds);
+
+}  // namespace cooperrisk::tools

@@ -1,0 +1,17 @@
+#pragma once
+// Sub-commands of the `cooperrisk` command line, each registered on the app.
+
+namespace CLI {
+class App;
+}
+
+namespace cooperrisk::tools {
+
+/// `cooperrisk demo`: the main job (grows with the pipeline).
+void add_demo_command(CLI::App& app, int& exit_code);
+/// `cooperrisk bench bus`, and the hidden `cooperrisk echo` process of demo and bench.
+void add_bench_command(CLI::App& app, int& exit_code);
+/// `cooperrisk config defaults|check`.
+void add_config_command(CLI::App& app, int& exit_code);
+
+}  // namespace cooperrisk::tools

@@ -1,0 +1,190 @@
+// `cooperrisk demo`: until the pipeline stages land, the main job checks the
+// middleware end to end: one message of every type (a small intersection scene)
+// sent to an echo process of the other (or same) vendor and back, compared field
+// for field, for every bus pair.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "cooperrisk/bus/bus_factory.hpp"
+#include "demo_scene.hpp"
+#include "echo.hpp"
+#include "subprocess.hpp"
+#include "wire_size.hpp"
+
+namespace cooperrisk::tools {
+namespace {
+
+using namespace std::chrono_literals;
+using bus::BusKind;
+
+struct PairSpec {
+  const char* name;
+  BusKind local;   // this process
+  BusKind remote;  // the echo process; inproc: echo legs on the same bus, no process
+};
+constexpr PairSpec kPairs[] = {
+    {"inproc", BusKind::kInProcess, BusKind::kInProcess},
+    {"fastdds<->fastdds", BusKind::kFastDds, BusKind::kFastDds},
+    {"cyclone<->cyclone", BusKind::kCyclone, BusKind::kCyclone},
+    {"fastdds<->cyclone", BusKind::kFastDds, BusKind::kCyclone},
+    {"cyclone<->fastdds", BusKind::kCyclone, BusKind::kFastDds},
+};
+
+struct Crossing {
+  std::string pair, type;
+  std::size_t sent = 0, received_equal = 0, bytes = 0;
+  double max_round_trip_us = 0;
+  std::string error;
+};
+
+bool spin_until(bus::Bus& b, const std::function<bool()>& done, std::chrono::milliseconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    b.spin_once(5ms);
+  }
+  return true;
+}
+
+// Sends `messages` to the echo and checks that they come back unchanged, in order.
+template <class T>
+Crossing cross(bus::Bus& b, const std::string& pair, const std::string& prefix,
+               const std::vector<T>& messages) {
+  Crossing c{pair, std::string(msg::MessageTraits<T>::wire_name)};
+  std::vector<T> got;
+  double max_rtt = 0;
+  auto s = b.subscribe<T>(pong_topic<T>(prefix), echo_qos(), [&](const T& m, const bus::SampleInfo& info) {
+    got.push_back(m);
+    max_rtt = std::max(max_rtt, (SystemClock::wall_now_ns() - info.source_stamp_ns) * 1e-3);
+  });
+  auto p = b.advertise<T>(ping_topic<T>(prefix), echo_qos());
+  if (!spin_until(b, [&] { return p.status().matched > 0 && s.status().matched > 0; }, 20s)) {
+    c.error = "never matched the echo";
+    return c;
+  }
+  for (const auto& m : messages) {
+    c.sent += p.publish(m) ? 1 : 0;
+    c.bytes += wire_size(m);
+  }
+  if (!spin_until(b, [&] { return got.size() >= messages.size(); }, 20s)) {
+    c.error = "echoed " + std::to_string(got.size()) + "/" + std::to_string(messages.size());
+  }
+  for (std::size_t i = 0; i < std::min(got.size(), messages.size()); ++i) {
+    c.received_equal += got[i] == messages[i] ? 1 : 0;
+  }
+  if (c.error.empty() && c.received_equal != messages.size()) c.error = "contents changed";
+  c.max_round_trip_us = max_rtt;
+  return c;
+}
+
+std::string human_bytes(std::size_t b) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(b >= 1'000'000 ? 2 : 1);
+  if (b >= 1'000'000) {
+    o << b / 1e6 << " MB";
+  } else if (b >= 1000) {
+    o << b / 1e3 << " kB";
+  } else {
+    o << b << " B";
+  }
+  return o.str();
+}
+
+// All message types of the scene over one pair; the echo side as a process or,
+// for inproc, as legs on the same bus.
+std::vector<Crossing> check_pair(const PairSpec& pair, const DemoScene& scene, const bus::DdsConfig& dds,
+                                 const Clock& clock) {
+  const std::string prefix = "demo/" + std::to_string(::getpid()) + "/" + std::to_string(&pair - kPairs);
+  std::unique_ptr<Subprocess> echo_process;
+  if (pair.remote != BusKind::kInProcess) {
+    echo_process = std::make_unique<Subprocess>(
+        echo_command(pair.remote, dds.domain_id, prefix, bus::Delivery::kSpin, ""),
+        Subprocess::Options{.extra_env = {}, .capture_stdout = false, .discard_output = false});
+  }
+  auto b = bus::make_bus(pair.local, dds, "demo", clock);
+  std::unique_ptr<EchoLegs> local_echo;
+  if (pair.remote == BusKind::kInProcess) local_echo = std::make_unique<EchoLegs>(*b, prefix, bus::Delivery::kSpin);
+  return {
+      cross(*b, pair.name, prefix, std::vector{scene.clock}),
+      cross(*b, pair.name, prefix, std::vector{scene.ground_truth}),
+      cross(*b, pair.name, prefix, scene.agents),
+      cross(*b, pair.name, prefix, scene.detections),
+      cross(*b, pair.name, prefix, std::vector{scene.fused}),
+      cross(*b, pair.name, prefix, std::vector{scene.predictions}),
+      cross(*b, pair.name, prefix, std::vector{scene.risk_map}),
+      cross(*b, pair.name, prefix, std::vector{scene.plan}),
+      cross(*b, pair.name, prefix, std::vector{scene.status}),
+  };
+}
+
+int run_demo(const std::string& output_dir) {
+  const DemoScene scene = make_demo_scene(1.0);
+  const auto dds = bus::loopback_dds_config(100 + static_cast<std::uint32_t>(::getpid()) % 100);
+  SystemClock clock;
+
+  std::cout << "cooperrisk demo: every message type sent to an echo process and back, over every\n"
+            << "bus pair (scene: 4-way crossing, 2 CAVs + 2 roadside units, "
+            << scene.ground_truth.objects.size() << " participants; DDS on loopback, domain "
+            << dds.domain_id << ")\n\n";
+  std::cout << std::left << std::setw(20) << "bus pair" << std::setw(22) << "message" << std::setw(9)
+            << "samples" << std::setw(11) << "size" << std::setw(16) << "max round trip" << "result\n";
+  std::vector<Crossing> all;
+  bool ok = true;
+  for (const auto& pair : kPairs) {
+    std::vector<Crossing> rows;
+    try {
+      rows = check_pair(pair, scene, dds, clock);
+    } catch (const std::exception& e) {
+      std::cout << std::setw(20) << pair.name << "cannot run: " << e.what() << "\n";
+      ok = false;
+      continue;
+    }
+    for (const auto& r : rows) {
+      std::ostringstream rtt;
+      rtt << std::fixed << std::setprecision(0) << r.max_round_trip_us << " us";
+      std::cout << std::setw(20) << r.pair << std::setw(22) << r.type << std::setw(9)
+                << (std::to_string(r.received_equal) + "/" + std::to_string(r.sent)) << std::setw(11)
+                << human_bytes(r.bytes) << std::setw(16) << rtt.str()
+                << (r.error.empty() ? "ok" : "FAILED: " + r.error) << "\n";
+      ok = ok && r.error.empty();
+      all.push_back(r);
+    }
+  }
+
+  std::filesystem::create_directories(output_dir);
+  nlohmann::json j;
+  j["scene"] = {{"participants", scene.ground_truth.objects.size()}, {"agents", scene.agents.size()}};
+  for (const auto& r : all) {
+    j["crossings"].push_back({{"pair", r.pair}, {"type", r.type}, {"sent", r.sent},
+                              {"received_equal", r.received_equal}, {"bytes", r.bytes},
+                              {"max_round_trip_us", r.max_round_trip_us}, {"error", r.error}});
+  }
+  j["ok"] = ok;
+  const auto path = std::filesystem::path(output_dir) / "bus_check.json";
+  std::ofstream(path) << j.dump(2) << "\n";
+  std::cout << "\n" << (ok ? "all messages crossed every bus intact" : "SOME CROSSINGS FAILED")
+            << "; wrote " << path.string() << "\n";
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
+void add_demo_command(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("demo", "Run the main job on the embedded default scenario");
+  auto output = std::make_shared<std::string>("out/demo");
+  cmd->add_option("-o,--output", *output, "output directory")->capture_default_str();
+  cmd->callback([output, &exit_code] { exit_code = run_demo(*output); });
+}
+
+}  // namespace cooperrisk::tools
