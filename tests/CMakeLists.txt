@@ -41,5 +41,8 @@ add_test(NAME system_demo COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DI
 add_test(NAME system_bench_bus_every_vendor_pair
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_bench_json.py
          $<TARGET_FILE:cooperrisk>)
-set_tests_properties(system_demo system_bench_bus_every_vendor_pair PROPERTIES LABELS system
-                     TIMEOUT 600)
+add_test(NAME system_config_cli
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_config_cli.py
+         $<TARGET_FILE:cooperrisk>)
+set_tests_properties(system_demo system_bench_bus_every_vendor_pair system_config_cli
+                     PROPERTIES LABELS system TIMEOUT 600)

@@ -87,6 +87,13 @@ TEST_P(BusConformance, LargeRiskMapsAt10HzArriveComplete) {
   });
   auto p = pub().advertise<msg::RiskMap>(topic, qos);
   ASSERT_TRUE(wait_matched(p, s));
+  // Handshake: a Cyclone reader drops a fragmented first sample that arrives before
+  // the writer's first heartbeat (measured with a Fast DDS writer). A small sample
+  // acknowledged by the reader proves it is in sync (decision 0003).
+  ASSERT_TRUE(p.publish(sample_risk_map(1000, "cav1", msg::CellEncoding::kFloat32, 2, 2)));
+  ASSERT_TRUE(p.wait_for_acknowledgments(10s));
+  ASSERT_TRUE(spin_until([&] { return intact.size() == 1; }));
+  intact.clear();
   constexpr int kCount = 30;
   std::vector<msg::RiskMap> maps;
   for (int i = 0; i < kCount; ++i) maps.push_back(sample_risk_map(i));
@@ -131,6 +138,22 @@ TEST_P(BusConformance, KeyedInstancesStaySeparateWithKeepLastOne) {
   EXPECT_EQ(got.size(), 3U);
   EXPECT_EQ(stamp_by_key, (std::map<std::string, std::int64_t>{
                               {"A", a2.stamp_ns}, {"B", b1.stamp_ns}, {"C", c1.stamp_ns}}));
+}
+
+// wait_for_acknowledgments returns once the subscription has the sample.
+TEST_P(BusConformance, AcknowledgmentWaitReturnsOnceTheReaderHasTheSample) {
+  const std::string topic = unique_topic("predictions");
+  std::vector<msg::PredictionSet> got;
+  auto s = sub().subscribe<msg::PredictionSet>(topic, QoS::reliable(),
+                                               [&](const msg::PredictionSet& m, const bus::SampleInfo&) {
+                                                 got.push_back(m);
+                                               });
+  auto p = pub().advertise<msg::PredictionSet>(topic, QoS::reliable());
+  ASSERT_TRUE(wait_matched(p, s));
+  ASSERT_TRUE(p.publish(sample_prediction_set(4)));
+  EXPECT_TRUE(p.wait_for_acknowledgments(10s));
+  EXPECT_EQ(s.available(), 1U);  // acknowledged = in the reader's cache, not yet taken
+  ASSERT_TRUE(spin_until([&] { return got.size() == 1; }));
 }
 
 // A VOLATILE writer keeps nothing for a subscription that joins later: the first
@@ -199,7 +222,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BusPair{"cyclone", BusKind::kCyclone, BusKind::kCyclone},
                       BusPair{"fastdds_to_cyclone", BusKind::kFastDds, BusKind::kCyclone},
                       BusPair{"cyclone_to_fastdds", BusKind::kCyclone, BusKind::kFastDds}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
 }  // namespace cooperrisk::test

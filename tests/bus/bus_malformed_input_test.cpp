@@ -94,9 +94,9 @@ INSTANTIATE_TEST_SUITE_P(
                       std::pair{BusKind::kCyclone, BusKind::kCyclone},
                       std::pair{BusKind::kFastDds, BusKind::kCyclone},
                       std::pair{BusKind::kCyclone, BusKind::kFastDds}),
-    [](const auto& info) {
-      return std::string(bus::to_string(info.param.first)) + "_to_" +
-             std::string(bus::to_string(info.param.second));
+    [](const auto& param_info) {
+      return std::string(bus::to_string(param_info.param.first)) + "_to_" +
+             std::string(bus::to_string(param_info.param.second));
     });
 
 // A RiskMap whose header is consistent but whose cells_f32 sequence declares
@@ -142,7 +142,7 @@ TEST_P(WireMalformed, AbsurdSequenceLengthNeverCrashesAndGoodSamplesStillArrive)
 }
 
 INSTANTIATE_TEST_SUITE_P(Buses, WireMalformed, ::testing::Values(BusKind::kFastDds, BusKind::kCyclone),
-                         [](const auto& info) { return std::string(bus::to_string(info.param)); });
+                         [](const auto& param_info) { return std::string(bus::to_string(param_info.param)); });
 
 }  // namespace
 }  // namespace cooperrisk::test

@@ -121,6 +121,7 @@ RawFastDdsWriter::RawFastDdsWriter(const Options& options) : impl_(std::make_uni
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->sendBufferSize = 4U << 20;
   udp->receiveBufferSize = 4U << 20;
+  udp->interfaceWhiteList.emplace_back("127.0.0.1");  // tests stay on loopback
   pqos.transport().user_transports.push_back(udp);
   if (!options.multicast) {
     udp->maxInitialPeersRange = 32;

@@ -31,8 +31,8 @@ TEST(DdsperfOutput, ParsesASummaryLine) {
       "99% 30.137us max 1220.753us cnt 29725");
   ASSERT_TRUE(l.has_value());
   EXPECT_EQ(l->size, 1024U);
-  EXPECT_DOUBLE_EQ(l->rtt_p50_us, 16.105);
-  EXPECT_DOUBLE_EQ(l->rtt_p99_us, 30.137);
+  EXPECT_DOUBLE_EQ(l->p50_us, 16.105);
+  EXPECT_DOUBLE_EQ(l->p99_us, 30.137);
   EXPECT_EQ(l->count, 29725U);
 }
 

@@ -133,10 +133,10 @@ std::optional<DdsperfLine> parse_ddsperf_line(std::string_view line) {
         out.size = static_cast<std::size_t>(number(value));
         has_size = true;
       } else if (token == "50%" && in >> value) {
-        out.rtt_p50_us = number(value);
+        out.p50_us = number(value);
         has_p50 = true;
       } else if (token == "99%" && in >> value) {
-        out.rtt_p99_us = number(value);
+        out.p99_us = number(value);
         has_p99 = true;
       } else if (token == "cnt" && in >> value) {
         out.count = static_cast<std::size_t>(number(value));
@@ -181,8 +181,8 @@ DdsperfResult run_ddsperf(std::size_t payload_bytes, const std::string& mode, do
         first = false;
         continue;
       }
-      p50s.push_back(parsed->rtt_p50_us / 2.0);
-      p99s.push_back(parsed->rtt_p99_us / 2.0);
+      p50s.push_back(parsed->p50_us);
+      p99s.push_back(parsed->p99_us);
     }
     if (p50s.empty()) {
       result.error = "no ddsperf summary lines (exit code " + std::to_string(*code) + ")";

@@ -44,11 +44,13 @@ struct PingPongSpec {
 [[nodiscard]] LatencyStats run_ping_pong(const PingPongSpec& spec);
 
 /// One summary line of `ddsperf ping` ("... size 1024 mean 16.7us min ... 50% 16.1us
-/// 90% ... 99% 30.1us max ... cnt 29725"): round-trip figures in microseconds.
+/// 90% ... 99% 30.1us max ... cnt 29725"), microseconds. ddsperf records half of
+/// each round trip (ddsperf.c: update_roundtrip(..., (tnow - source_timestamp) / 2)),
+/// so these figures are already per hop.
 struct DdsperfLine {
   std::size_t size = 0;
-  double rtt_p50_us = 0;
-  double rtt_p99_us = 0;
+  double p50_us = 0;
+  double p99_us = 0;
   std::size_t count = 0;
 };
 [[nodiscard]] std::optional<DdsperfLine> parse_ddsperf_line(std::string_view line);
@@ -61,8 +63,8 @@ struct DdsperfResult {
 };
 
 /// Runs `ddsperf pong` and `ddsperf ping size S` as two processes for `seconds`
-/// on the Cyclone settings `dds` maps to; per-hop = medians of the per-second
-/// round-trip percentiles / 2 (the first second is dropped as warm-up).
+/// on the Cyclone settings `dds` maps to; per hop = medians of ddsperf's per-second
+/// percentiles, which are per hop already (the first second is dropped as warm-up).
 [[nodiscard]] DdsperfResult run_ddsperf(std::size_t payload_bytes, const std::string& mode,
                                         double seconds, const bus::DdsConfig& dds);
 

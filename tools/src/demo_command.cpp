@@ -57,20 +57,83 @@ bool spin_until(bus::Bus& b, const std::function<bool()>& done, std::chrono::mil
   return true;
 }
 
-// Sends `messages` to the echo and checks that they come back unchanged, in order.
+// The handshake sample of a type: a copy of a real message carrying the stamp
+// kHandshakeStamp (so its echoes are told apart), and for risk maps a single cell.
+// It is small on purpose: a Cyclone reader may drop a fragmented first sample that
+// arrives before the writer's first heartbeat (decision 0003).
+constexpr std::int64_t kHandshakeStamp = -1;
+
+template <class T>
+auto& stamp_of(T& m) {  // T may be const
+  if constexpr (requires { m.stamp_ns; }) {
+    return m.stamp_ns;
+  } else if constexpr (requires { m.capture_stamp_ns; }) {
+    return m.capture_stamp_ns;
+  } else {
+    return m.sim_time_ns;
+  }
+}
+
+template <class T>
+T handshake_sample(const T& m) {
+  T h = m;
+  if constexpr (std::is_same_v<T, msg::RiskMap>) {
+    h.cols = h.rows = 1;
+    h.step_times_s = {0.0};
+    h.cells_f32.assign(1, 0.0F);
+    h.cells_u16.clear();
+    h.encoding = msg::CellEncoding::kFloat32;
+  }
+  stamp_of(h) = kHandshakeStamp;
+  return h;
+}
+
+// Messages of different keys may be taken in any order (DDS orders per instance
+// only), so compare per key, keeping the order within a key.
+template <class T>
+std::size_t count_equal_per_key(std::vector<T> sent, std::vector<T> got) {
+  const auto by_key = [](const T& a, const T& b) { return msg::key_of(a) < msg::key_of(b); };
+  std::stable_sort(sent.begin(), sent.end(), by_key);
+  std::stable_sort(got.begin(), got.end(), by_key);
+  std::size_t equal = 0;
+  for (std::size_t i = 0; i < std::min(sent.size(), got.size()); ++i) equal += sent[i] == got[i] ? 1 : 0;
+  return equal;
+}
+
+// Sends `messages` to the echo and checks that they come back unchanged.
 template <class T>
 Crossing cross(bus::Bus& b, const std::string& pair, const std::string& prefix,
                const std::vector<T>& messages) {
-  Crossing c{pair, std::string(msg::MessageTraits<T>::wire_name)};
+  Crossing c;
+  c.pair = pair;
+  c.type = std::string(msg::MessageTraits<T>::wire_name);
   std::vector<T> got;
+  bool handshake_echoed = false;
   double max_rtt = 0;
   auto s = b.subscribe<T>(pong_topic<T>(prefix), echo_qos(), [&](const T& m, const bus::SampleInfo& info) {
+    if (stamp_of(m) == kHandshakeStamp) {
+      handshake_echoed = true;
+      return;
+    }
     got.push_back(m);
     max_rtt = std::max(max_rtt, (SystemClock::wall_now_ns() - info.source_stamp_ns) * 1e-3);
   });
   auto p = b.advertise<T>(ping_topic<T>(prefix), echo_qos());
   if (!spin_until(b, [&] { return p.status().matched > 0 && s.status().matched > 0; }, 20s)) {
     c.error = "never matched the echo";
+    return c;
+  }
+  // Matched here does not mean the echo process has matched us yet: a sample sent
+  // before it has is lost for its volatile reader. Repeat the handshake until its
+  // echo returns, then wait until our writer's reader acknowledged it (in sync).
+  const T handshake = handshake_sample(messages.front());
+  const auto give_up = std::chrono::steady_clock::now() + 20s;
+  while (!handshake_echoed && std::chrono::steady_clock::now() < give_up) {
+    p.publish(handshake);
+    spin_until(b, [&] { return handshake_echoed; }, 250ms);
+  }
+  if (!handshake_echoed || !p.wait_for_acknowledgments(5s)) {
+    c.error = "no echo of the handshake sample";
     return c;
   }
   for (const auto& m : messages) {
@@ -80,9 +143,7 @@ Crossing cross(bus::Bus& b, const std::string& pair, const std::string& prefix,
   if (!spin_until(b, [&] { return got.size() >= messages.size(); }, 20s)) {
     c.error = "echoed " + std::to_string(got.size()) + "/" + std::to_string(messages.size());
   }
-  for (std::size_t i = 0; i < std::min(got.size(), messages.size()); ++i) {
-    c.received_equal += got[i] == messages[i] ? 1 : 0;
-  }
+  c.received_equal = count_equal_per_key(messages, got);
   if (c.error.empty() && c.received_equal != messages.size()) c.error = "contents changed";
   c.max_round_trip_us = max_rtt;
   return c;

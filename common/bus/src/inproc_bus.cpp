@@ -169,6 +169,9 @@ struct InProcessWriter final : detail::ErasedWriter {
     return true;
   }
 
+  // Samples are in every matched reader's history when write() returns.
+  bool wait_for_acknowledgments(std::chrono::nanoseconds) override { return true; }
+
   [[nodiscard]] PublisherStatus status() const override {
     std::lock_guard lock(state->mutex);
     PublisherStatus s;

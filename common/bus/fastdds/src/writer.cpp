@@ -53,6 +53,13 @@ class FastDdsWriter final : public detail::ErasedWriter {
     return ok;
   }
 
+  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) override {
+    const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+    const eprosima::fastrtps::Duration_t max_wait(static_cast<std::int32_t>(s.count()),
+                                                  static_cast<std::uint32_t>((timeout - s).count()));
+    return writer_->wait_for_acknowledgments(max_wait) == ReturnCode_t::RETCODE_OK;
+  }
+
   [[nodiscard]] PublisherStatus status() const override {
     dds::PublicationMatchedStatus matched;
     writer_->get_publication_matched_status(matched);

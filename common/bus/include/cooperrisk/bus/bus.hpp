@@ -106,6 +106,9 @@ class ErasedWriter {
   virtual ~ErasedWriter() = default;
   virtual bool write(const void* message) = 0;
   [[nodiscard]] virtual PublisherStatus status() const = 0;
+  /// Blocks until every matched reliable subscription acknowledged every sample
+  /// written so far, or `timeout` passed; true when all were acknowledged.
+  virtual bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) = 0;
 };
 
 /// Receives the plain struct of `TopicSpec::type` (already converted from the
@@ -136,6 +139,13 @@ class Publisher {
   /// Writes one sample. Returns false when the bus refused it (counted in status()).
   bool publish(const T& message) { return writer_->write(&message); }
   [[nodiscard]] PublisherStatus status() const { return writer_->status(); }
+  /// Waits until every matched reliable subscription acknowledged everything
+  /// published so far; false on timeout. A reader that acknowledged is in sync with
+  /// this writer: use it as a handshake before a large first sample to a Cyclone
+  /// reader (see docs/decisions/0003-dds-settings.md).
+  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) {
+    return writer_->wait_for_acknowledgments(timeout);
+  }
   [[nodiscard]] explicit operator bool() const { return writer_ != nullptr; }
 
  private:

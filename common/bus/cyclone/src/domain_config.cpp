@@ -1,0 +1,93 @@
+#include "domain_config.hpp"
+
+#include <arpa/inet.h>
+
+#include <algorithm>
+#include <string_view>
+
+namespace cooperrisk::bus::cyclone {
+namespace {
+
+std::string xml_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+bool is_ipv4_address(const std::string& text) {
+  in_addr addr{};
+  return inet_pton(AF_INET, text.c_str(), &addr) == 1;
+}
+
+std::string bytes(std::uint64_t n) { return std::to_string(n) + "B"; }
+
+}  // namespace
+
+std::string make_domain_xml(const DdsConfig& config, const DomainTuning& tuning) {
+  // Unicast discovery (no multicast, or explicit peers) sends to fixed, guessable
+  // ports, which needs a participant index per process (REFERENCE.md §8); with
+  // multicast only, Cyclone's default ephemeral ports are fine.
+  const bool unicast_discovery = !config.multicast || !config.peers.empty();
+
+  std::string xml = "<CycloneDDS><Domain id=\"any\"><General>";
+  if (!config.network_interface.empty()) {
+    const char* attribute = is_ipv4_address(config.network_interface) ? "address" : "name";
+    xml += "<Interfaces><NetworkInterface ";
+    xml += attribute;
+    xml += "=\"" + xml_escape(config.network_interface) + "\"/></Interfaces>";
+  }
+  xml += "<AllowMulticast>";
+  xml += config.multicast ? "true" : "false";
+  xml += "</AllowMulticast>";
+  xml += "<MaxMessageSize>" + bytes(tuning.max_message_bytes) + "</MaxMessageSize>";
+  xml += "<FragmentSize>" + bytes(tuning.fragment_bytes) + "</FragmentSize>";
+  xml += "</General><Discovery>";
+  if (unicast_discovery) {
+    xml += "<ParticipantIndex>auto</ParticipantIndex>";
+    xml += "<MaxAutoParticipantIndex>" + std::to_string(tuning.max_auto_participant_index) +
+           "</MaxAutoParticipantIndex>";
+    xml += "<Peers>";
+    for (const auto& peer : config.peers) xml += "<Peer address=\"" + xml_escape(peer) + "\"/>";
+    // Without multicast Cyclone does not even find participants of its own host
+    // (measured); the loopback peer makes one-host deployments work unconfigured.
+    const bool listed =
+        std::find(config.peers.begin(), config.peers.end(), "127.0.0.1") != config.peers.end();
+    if (!config.multicast && !listed) xml += "<Peer address=\"127.0.0.1\"/>";
+    xml += "</Peers>";
+  }
+  xml += "</Discovery><Internal>";
+  // `min`: Cyclone fails domain creation when the kernel grants less (rmem_max /
+  // wmem_max), rather than silently losing 1 MB samples later.
+  xml += "<SocketReceiveBufferSize min=\"" + bytes(config.socket_buffer_bytes) + "\"/>";
+  xml += "<SocketSendBufferSize min=\"" + bytes(config.socket_buffer_bytes) + "\"/>";
+  xml += "<Watermarks><WhcHigh>" + bytes(tuning.whc_high_bytes) + "</WhcHigh></Watermarks>";
+  // Key hashes in outgoing DATA, discovery included: without them Fast DDS 2.9 never
+  // notices that a Cyclone reader was deleted (measured: its writer's matched count
+  // stays 1 until the whole participant goes).
+  xml += "<GenerateKeyhash>true</GenerateKeyhash>";
+  xml += "</Internal></Domain></CycloneDDS>";
+  return xml;
+}
+
+}  // namespace cooperrisk::bus::cyclone
