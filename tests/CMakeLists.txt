@@ -46,3 +46,12 @@ add_test(NAME system_config_cli
          $<TARGET_FILE:cooperrisk>)
 set_tests_properties(system_demo system_bench_bus_every_vendor_pair system_config_cli
                      PROPERTIES LABELS system TIMEOUT 600)
+
+if(COOPERRISK_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(cooperrisk_msg_bench bench/msg_bench.cpp)
+  target_link_libraries(cooperrisk_msg_bench PRIVATE cooperrisk_msg benchmark::benchmark cooperrisk_warnings)
+  # Smoke run in the suite (the numbers come from running it by hand; docs/performance.md).
+  add_test(NAME bench_msg_smoke COMMAND cooperrisk_msg_bench --benchmark_min_time=0.01)
+  set_tests_properties(bench_msg_smoke PROPERTIES LABELS unit)
+endif()

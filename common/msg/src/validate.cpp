@@ -1,5 +1,6 @@
 #include "cooperrisk/msg/validate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string_view>
 #include <type_traits>
@@ -9,6 +10,33 @@
 
 namespace cooperrisk::msg {
 namespace {
+
+// Index of the first element failing `bad(x)`, or size(). Scans in blocks with a
+// branch-free reduction the compiler vectorizes, and looks for the exact index only
+// in a failing block: a clean 1.26 MB risk map is checked at memory speed.
+template <class T, class Bad>
+std::size_t first_bad(const std::vector<T>& values, Bad bad) {
+  constexpr std::size_t kBlock = 256;  // a constant trip count: vectorized at -O2
+  const std::size_t n = values.size();
+  const T* data = values.data();
+  const auto exact = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      if (bad(data[i])) return i;
+    }
+    return n;
+  };
+  std::size_t begin = 0;
+  for (; begin + kBlock <= n; begin += kBlock) {
+    unsigned any = 0;
+    for (std::size_t i = 0; i < kBlock; ++i) any |= bad(data[begin + i]) ? 1U : 0U;
+    if (any != 0) return exact(begin, begin + kBlock);
+  }
+  return exact(begin, n);
+}
+
+// x - x is 0 for finite x and NaN for NaN and infinities; unlike std::isfinite it
+// vectorizes. A lambda, not a function: passed by pointer it would not inline.
+constexpr auto not_finite = [](auto x) { return !(x - x == decltype(x)(0)); };
 
 // Walks a message with visit_fields. The path of the field being checked is kept as
 // a stack of names and only turned into a string when a check fails, so validating
@@ -95,12 +123,10 @@ class Checker {
       return;
     }
     if constexpr (std::is_floating_point_v<T>) {
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        if (!std::isfinite(list[i])) {
-          path_.back().second = static_cast<long>(i);
-          check_value(list[i]);
-          return;
-        }
+      const std::size_t i = first_bad(list, not_finite);
+      if (i < list.size()) {
+        path_.back().second = static_cast<long>(i);
+        check_value(list[i]);
       }
     } else if constexpr (!std::is_arithmetic_v<T>) {
       for (std::size_t i = 0; i < list.size() && !failed(); ++i) {
@@ -182,8 +208,9 @@ void check_rules(Checker& c, const RiskMap& m) {
     return c.fail("must be empty for this encoding", is_float ? "cells_u16" : "cells_f32");
   }
   if (!is_float && !(m.scale > 0)) return c.fail("must be > 0 for uint16 cells", "scale");
-  for (std::size_t i = 0; i < m.cells_f32.size(); ++i) {
-    if (m.cells_f32[i] < 0.0F) return c.fail("risk must be >= 0", "cells_f32", static_cast<long>(i));
+  const std::size_t negative = first_bad(m.cells_f32, [](float x) { return x < 0.0F; });
+  if (negative < m.cells_f32.size()) {
+    return c.fail("risk must be >= 0", "cells_f32", static_cast<long>(negative));
   }
 }
 
