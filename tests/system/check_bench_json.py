@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """System test: runs `cooperrisk bench bus --json` (real processes, real DDS, every
 vendor pair) and checks that every pair measured finite latencies without loss and
-that ddsperf ran in the same invocation."""
+that ddsperf and the native Fast DDS ping/pong ran in the same invocation."""
 import json
 import math
 import subprocess
@@ -32,8 +32,20 @@ for r in data["bus"]:
 ddsperf = [r for r in data.get("ddsperf", []) if r.get("p50_us")]
 if len(ddsperf) != 4:
     problems.append(f"ddsperf rows with results: {len(ddsperf)}/4: {data.get('ddsperf')}")
+native = data.get("fastdds_native", [])
+native_sizes = sorted(r["payload_bytes"] for r in native)
+if native_sizes != [1024, 1048576]:
+    problems.append(f"fastdds_native rows for sizes {native_sizes}, expected [1024, 1048576]")
+for r in native:
+    name = f'fastdds native {r["payload_bytes"]} B'
+    if r.get("p50_us") is None or not math.isfinite(r["p50_us"]) or r["p50_us"] <= 0:
+        problems.append(f"{name}: no latency ({r.get('error')})")
+    if r.get("lost") != 0:
+        problems.append(f"{name}: lost {r.get('lost')} round trips")
 for p in problems:
     print("FAIL:", p)
 for r in data["bus"]:
     print(r["pair"], r["delivery"], r["payload_bytes"], "p50", r.get("p50_us"), "p99", r.get("p99_us"))
+for r in native:
+    print("fastdds native listener", r["payload_bytes"], "p50", r.get("p50_us"), "p99", r.get("p99_us"))
 sys.exit(1 if problems else 0)

@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bus_bench.hpp"
+#include "cooperrisk/bus/fastdds_native_bench.hpp"
 #include "cooperrisk/core/config.hpp"
 #include "commands.hpp"
 #include "echo.hpp"
@@ -28,6 +31,7 @@ struct BenchOptions {
   std::string delivery = "both";
   double ddsperf_seconds = 5;
   bool skip_ddsperf = false;
+  bool skip_native = false;
   bool json = false;
   std::uint32_t domain_id = 0;  // 0: derived from the process id
   std::string dds_config_path;  // empty: loopback settings
@@ -40,6 +44,15 @@ struct EchoOptions {
   bool receive_thread = false;
   std::string dds_config_path;
 };
+
+struct NativeEchoOptions {
+  std::uint32_t domain_id = 0;
+  std::string topic_prefix;
+  std::string dds_config_path;
+};
+
+std::atomic<bool> g_native_stop{false};
+extern "C" void on_native_stop_signal(int) { g_native_stop = true; }
 
 // Loopback settings, or the DdsConfig YAML file; the domain id always from `domain`.
 bus::DdsConfig bench_dds(const std::string& config_path, std::uint32_t domain) {
@@ -124,6 +137,31 @@ int run_bench(const BenchOptions& o) {
     }
   }
 
+  // Fast DDS on its own API, same participant/transport/QoS as our adapter, pong
+  // echoing from its listener: the floor under our Fast DDS rows.
+  if (!o.skip_native) {
+    for (std::size_t size : o.sizes) {
+      PingPongSpec spec;
+      spec.payload_bytes = size;
+      spec.round_trips = size >= 100'000 ? o.round_trips_large : o.round_trips_small;
+      spec.warmup = size >= 100'000 ? 10 : 100;
+      spec.dds = dds;
+      spec.dds_config_path = o.dds_config_path;
+      if (!o.json) std::cerr << "fastdds native listener " << size << " B ...\n";
+      nlohmann::json row = {{"pair", "fastdds native"}, {"delivery", "listener"}, {"payload_bytes", size}};
+      try {
+        const auto s = run_native_fastdds_ping_pong(spec);
+        row.update({{"p50_us", s.p50_us}, {"p99_us", s.p99_us}, {"samples", s.samples}, {"lost", s.lost}});
+        if (auto it = ddsperf_p50.find({size, "listener"}); it != ddsperf_p50.end() && it->second > 0) {
+          row["ratio_to_ddsperf_listener"] = s.p50_us / it->second;
+        }
+      } catch (const std::exception& e) {
+        row.update({{"p50_us", nullptr}, {"p99_us", nullptr}, {"error", e.what()}});
+      }
+      out["fastdds_native"].push_back(row);
+    }
+  }
+
   if (o.json) {
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -132,7 +170,13 @@ int run_bench(const BenchOptions& o) {
   std::cout << std::left << std::setw(20) << "pair" << std::setw(16) << "delivery" << std::setw(10)
             << "payload" << std::setw(10) << "p50" << std::setw(10) << "p99" << std::setw(8) << "lost"
             << "p50 / ddsperf\n";
-  for (const auto& r : out["bus"]) {
+  const nlohmann::json no_rows = nlohmann::json::array();
+  const nlohmann::json& native_rows = out.contains("fastdds_native") ? out["fastdds_native"] : no_rows;
+  std::vector<const nlohmann::json*> rows;
+  for (const auto& r : out["bus"]) rows.push_back(&r);
+  for (const auto& r : native_rows) rows.push_back(&r);
+  for (const nlohmann::json* row : rows) {
+    const nlohmann::json& r = *row;
     std::string ratio = "-";
     for (auto& [k, v] : r.items()) {
       if (k.rfind("ratio_to_ddsperf_", 0) == 0) ratio = fmt(v.get<double>()) + "x (" + k.substr(17) + ")";
@@ -178,6 +222,8 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(2.0, 120.0))
       ->capture_default_str();
   b->add_flag("--no-ddsperf", bo->skip_ddsperf, "do not run ddsperf");
+  b->add_flag("--no-native", bo->skip_native,
+              "do not run the native Fast DDS ping/pong (Fast DDS API, no Bus)");
   b->add_option("--domain", bo->domain_id, "DDS domain id (default: derived from the pid)");
   b->add_option("--dds-config", bo->dds_config_path,
                 "DdsConfig YAML (see `cooperrisk config defaults dds`); default: loopback only")
@@ -198,6 +244,20 @@ void add_bench_command(CLI::App& app, int& exit_code) {
     exit_code = run_echo(*bus::parse_bus_kind(eo->bus), bench_dds(eo->dds_config_path, eo->domain_id),
                          eo->topic_prefix,
                          eo->receive_thread ? Delivery::kReceiveThread : Delivery::kSpin);
+  });
+
+  auto no = std::make_shared<NativeEchoOptions>();
+  auto* n = app.add_subcommand("echo-native-fastdds",
+                               "(internal) native Fast DDS pong for `bench bus`");
+  n->group("");  // hidden from --help
+  n->add_option("--domain", no->domain_id)->required();
+  n->add_option("--topic-prefix", no->topic_prefix)->required();
+  n->add_option("--dds-config", no->dds_config_path);
+  n->callback([no, &exit_code] {
+    std::signal(SIGTERM, on_native_stop_signal);
+    std::signal(SIGINT, on_native_stop_signal);
+    exit_code = bus::fastdds_native_pong(bench_dds(no->dds_config_path, no->domain_id),
+                                         no->topic_prefix, g_native_stop);
   });
 }
 

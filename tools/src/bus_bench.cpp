@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cooperrisk/bus/cyclone_bus.hpp"
+#include "cooperrisk/bus/fastdds_native_bench.hpp"
 #include "cooperrisk/core/clock.hpp"
 #include "echo.hpp"
 #include "subprocess.hpp"
@@ -117,6 +118,29 @@ LatencyStats run_ping_pong(const PingPongSpec& spec) {
   }
   echo.terminate();
   return summarize(per_hop_us, lost);
+}
+
+std::vector<std::string> native_fastdds_echo_command(std::uint32_t domain_id,
+                                                     const std::string& topic_prefix,
+                                                     const std::string& dds_config_path) {
+  std::vector<std::string> argv = {self_executable(), "echo-native-fastdds", "--domain",
+                                   std::to_string(domain_id), "--topic-prefix", topic_prefix};
+  if (!dds_config_path.empty()) {
+    argv.emplace_back("--dds-config");
+    argv.push_back(dds_config_path);
+  }
+  return argv;
+}
+
+LatencyStats run_native_fastdds_ping_pong(const PingPongSpec& spec) {
+  const std::string prefix = topic_prefix_for_this_run();
+  Subprocess echo(native_fastdds_echo_command(spec.dds.domain_id, prefix, spec.dds_config_path),
+                  {.extra_env = {}, .capture_stdout = false, .discard_output = true});
+  const auto r = bus::fastdds_native_ping(spec.dds, prefix, spec.payload_bytes, spec.round_trips,
+                                          spec.warmup);
+  if (echo.wait_for(0ms)) throw std::runtime_error("bench: the native pong process exited early");
+  echo.terminate();
+  return summarize(r.per_hop_us, r.lost);
 }
 
 std::optional<DdsperfLine> parse_ddsperf_line(std::string_view line) {

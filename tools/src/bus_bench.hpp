@@ -43,6 +43,18 @@ struct PingPongSpec {
 /// statistics (RTT / 2). Throws std::runtime_error when the peers never match.
 [[nodiscard]] LatencyStats run_ping_pong(const PingPongSpec& spec);
 
+/// The same ping/pong written directly on the Fast DDS API (fastdds_native_bench.hpp),
+/// against `cooperrisk echo-native-fastdds` as the pong process: Fast DDS's own
+/// latency on the bus's settings. `local`, `remote` and `delivery` of `spec` are
+/// ignored (Fast DDS both ends, listener delivery). Throws std::runtime_error when
+/// the peers never match or the pong process exits early.
+[[nodiscard]] LatencyStats run_native_fastdds_ping_pong(const PingPongSpec& spec);
+
+/// argv to start the native Fast DDS pong process (this executable).
+std::vector<std::string> native_fastdds_echo_command(std::uint32_t domain_id,
+                                                     const std::string& topic_prefix,
+                                                     const std::string& dds_config_path);
+
 /// One summary line of `ddsperf ping` ("... size 1024 mean 16.7us min ... 50% 16.1us
 /// 90% ... 99% 30.1us max ... cnt 29725"), microseconds. ddsperf records half of
 /// each round trip (ddsperf.c: update_roundtrip(..., (tnow - source_timestamp) / 2)),

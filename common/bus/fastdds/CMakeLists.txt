@@ -2,6 +2,7 @@
 add_library(cooperrisk_bus_fastdds STATIC
   src/conversion.cpp
   src/fastdds_bus.cpp
+  src/native_bench.cpp
   src/participant_context.cpp
   src/participant_setup.cpp
   src/qos_mapping.cpp
