@@ -11,6 +11,7 @@ endfunction()
 
 add_subdirectory(support)
 add_subdirectory(core)
+add_subdirectory(map)
 
 cooperrisk_add_gtest(msg_validate_test SOURCES msg/validate_test.cpp
                      LIBRARIES cooperrisk_msg LABELS unit)
