@@ -12,6 +12,7 @@ endfunction()
 add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(map)
+add_subdirectory(io)
 
 cooperrisk_add_gtest(msg_validate_test SOURCES msg/validate_test.cpp
                      LIBRARIES cooperrisk_msg LABELS unit)
