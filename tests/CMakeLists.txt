@@ -13,6 +13,7 @@ add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(map)
 add_subdirectory(io)
+add_subdirectory(sim)
 
 cooperrisk_add_gtest(msg_validate_test SOURCES msg/validate_test.cpp
                      LIBRARIES cooperrisk_msg LABELS unit)
