@@ -77,10 +77,12 @@ std::string make_domain_xml(const DdsConfig& config, const DomainTuning& tuning)
     xml += "</Peers>";
   }
   xml += "</Discovery><Internal>";
-  // `min`: Cyclone fails domain creation when the kernel grants less (rmem_max /
-  // wmem_max), rather than silently losing 1 MB samples later.
-  xml += "<SocketReceiveBufferSize min=\"" + bytes(config.socket_buffer_bytes) + "\"/>";
-  xml += "<SocketSendBufferSize min=\"" + bytes(config.socket_buffer_bytes) + "\"/>";
+  // `max`, not `min`: request the size and take what the kernel grants (capped by
+  // net.core.rmem_max / wmem_max, 208 KiB on a stock kernel). With `min` every Cyclone
+  // bus failed to start on a stock kernel (measured); reliable topics still deliver
+  // with small buffers, through retransmissions. Raise the sysctls for 1 MB at 10 Hz.
+  xml += "<SocketReceiveBufferSize max=\"" + bytes(config.socket_buffer_bytes) + "\"/>";
+  xml += "<SocketSendBufferSize max=\"" + bytes(config.socket_buffer_bytes) + "\"/>";
   xml += "<Watermarks><WhcHigh>" + bytes(tuning.whc_high_bytes) + "</WhcHigh></Watermarks>";
   // Key hashes in outgoing DATA, discovery included: without them Fast DDS 2.9 never
   // notices that a Cyclone reader was deleted (measured: its writer's matched count
