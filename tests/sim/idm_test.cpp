@@ -131,8 +131,8 @@ TEST(IdmTest, SampleDriverStaysInRanges) {
   const int n = 10000;
   for (int i = 0; i < n; ++i) {
     const IdmParams p = sample_driver(s, rng);
-    EXPECT_GE(p.desired_speed_mps, 0.5 * s.desired_speed_mps);
-    EXPECT_LE(p.desired_speed_mps, 1.5 * s.desired_speed_mps);
+    EXPECT_GE(p.desired_speed_mps, 0.5 * s.nominal.desired_speed_mps);
+    EXPECT_LE(p.desired_speed_mps, 1.5 * s.nominal.desired_speed_mps);
     EXPECT_GE(p.time_headway_s, 1.2);
     EXPECT_LE(p.time_headway_s, 1.5);
     EXPECT_GE(p.max_accel_mps2, 1.0);
@@ -143,7 +143,7 @@ TEST(IdmTest, SampleDriverStaysInRanges) {
     EXPECT_DOUBLE_EQ(p.accel_exponent, 4.0);
     v0_sum += p.desired_speed_mps;
   }
-  EXPECT_NEAR(v0_sum / n, s.desired_speed_mps, 0.01 * s.desired_speed_mps);
+  EXPECT_NEAR(v0_sum / n, s.nominal.desired_speed_mps, 0.01 * s.nominal.desired_speed_mps);
 }
 
 TEST(IdmTest, SampleDriverIsDeterministicForASeed) {

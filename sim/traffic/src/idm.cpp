@@ -42,13 +42,11 @@ IdmParams sample_driver(const DriverSpread& s, std::mt19937_64& rng) {
   auto uniform = [&rng](double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
   };
-  IdmParams p;
-  p.desired_speed_mps = s.desired_speed_mps * factor;
+  IdmParams p = s.nominal;  // s0 and exponent shared by every driver
+  p.desired_speed_mps = s.nominal.desired_speed_mps * factor;
   p.time_headway_s = uniform(s.time_headway_min_s, s.time_headway_max_s);
   p.max_accel_mps2 = uniform(s.max_accel_min_mps2, s.max_accel_max_mps2);
   p.comfort_decel_mps2 = uniform(s.comfort_decel_min_mps2, s.comfort_decel_max_mps2);
-  p.min_gap_m = s.min_gap_m;
-  p.accel_exponent = s.accel_exponent;
   return p;
 }
 

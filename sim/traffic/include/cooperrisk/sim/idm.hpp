@@ -76,8 +76,10 @@ struct Leader {
 /// How driver parameters spread over a population (REFERENCE §7, urban).
 /// Each min must be <= its max.
 struct DriverSpread {
-  /// Mean desired speed v0 [m/s]; each driver gets v0 x N(1, rel_stddev).
-  double desired_speed_mps = 13.9;
+  /// The nominal driver: its v0 is the mean desired speed (each driver gets
+  /// v0 x N(1, rel_stddev)); its s0 and exponent are shared by every driver; its T,
+  /// a_max and b are replaced by draws from the ranges below. Defaults: IdmParams.
+  IdmParams nominal;
   /// Relative standard deviation of the desired-speed factor.
   double desired_speed_rel_stddev = 0.1;
   /// The desired-speed factor is clamped to [min_factor, max_factor].
@@ -92,14 +94,10 @@ struct DriverSpread {
   /// Comfortable deceleration b, uniform in [min, max] [m/s^2].
   double comfort_decel_min_mps2 = 1.5;
   double comfort_decel_max_mps2 = 2.0;
-  /// Standstill gap s0, the same for every driver [m].
-  double min_gap_m = 2.0;
-  /// IDM exponent delta, the same for every driver.
-  double accel_exponent = 4.0;
 
   template <class V>
   void visit_config(V& v) {
-    v("desired_speed_mps", desired_speed_mps, "mean desired speed v0 [m/s]");
+    v("nominal", nominal, "nominal driver: mean v0, shared s0 and exponent");
     v("desired_speed_rel_stddev", desired_speed_rel_stddev, "std dev of the v0 factor N(1, s)");
     v("desired_speed_min_factor", desired_speed_min_factor, "lower clamp of the v0 factor");
     v("desired_speed_max_factor", desired_speed_max_factor, "upper clamp of the v0 factor");
@@ -109,8 +107,6 @@ struct DriverSpread {
     v("max_accel_max_mps2", max_accel_max_mps2, "a_max upper bound [m/s^2]");
     v("comfort_decel_min_mps2", comfort_decel_min_mps2, "b lower bound [m/s^2]");
     v("comfort_decel_max_mps2", comfort_decel_max_mps2, "b upper bound [m/s^2]");
-    v("min_gap_m", min_gap_m, "standstill gap s0 [m]");
-    v("accel_exponent", accel_exponent, "IDM exponent delta");
   }
 };
 
