@@ -1,1 +1,2 @@
 add_subdirectory(traffic)
+add_subdirectory(lidar)
