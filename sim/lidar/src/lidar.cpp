@@ -114,6 +114,103 @@ struct ColumnBuckets {
   }
 };
 
+// Centroid and bounds of a vertex set (sensor frame).
+struct Extent {
+  double cx{0.0};
+  double cy{0.0};
+  double cz{0.0};
+  double radius{0.0};     // max distance from the centroid
+  double radius_xy{0.0};  // the same, horizontally
+  double z_lo{0.0};
+  double z_hi{0.0};
+};
+
+Extent extent_of(const Vec3* v, std::size_t n) {
+  Extent e;
+  for (std::size_t i = 0; i < n; ++i) {
+    e.cx += v[i].x;
+    e.cy += v[i].y;
+    e.cz += v[i].z;
+  }
+  e.cx /= static_cast<double>(n);
+  e.cy /= static_cast<double>(n);
+  e.cz /= static_cast<double>(n);
+  e.z_lo = v[0].z;
+  e.z_hi = v[0].z;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = v[i].x - e.cx;
+    const double dy = v[i].y - e.cy;
+    const double dz = v[i].z - e.cz;
+    e.radius = std::max(e.radius, std::sqrt(dx * dx + dy * dy + dz * dz));
+    e.radius_xy = std::max(e.radius_xy, std::hypot(dx, dy));
+    e.z_lo = std::min(e.z_lo, v[i].z);
+    e.z_hi = std::max(e.z_hi, v[i].z);
+  }
+  return e;
+}
+
+// Columns whose azimuth can meet the hull of `v`; false when none can. The
+// vertices' angles are taken relative to the first one: if they fit in an arc
+// shorter than pi the hull lies in that wedge; otherwise it may surround the
+// sensor's z axis and every column is a candidate.
+bool column_range(const Vec3* v, std::size_t n, std::uint32_t columns, Span& s) {
+  s.column_start = 0;
+  s.column_count = columns;
+  const double ref = std::atan2(v[0].y, v[0].x);
+  double lo = 0.0;
+  double hi = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::hypot(v[i].x, v[i].y) < 1e-9) return true;  // on the z axis
+    double d = std::atan2(v[i].y, v[i].x) - ref;
+    if (d > kPi) d -= kTwoPi;
+    if (d <= -kPi) d += kTwoPi;
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  if (hi - lo >= kPi - kAngleMarginRad) return true;
+  const double step = kTwoPi / columns;
+  const auto first = static_cast<std::int64_t>(std::ceil((ref + lo - kAngleMarginRad) / step));
+  const auto last = static_cast<std::int64_t>(std::floor((ref + hi + kAngleMarginRad) / step));
+  if (last < first) return false;  // falls between two columns
+  const auto count = static_cast<std::uint64_t>(last - first + 1);
+  if (count < columns) {
+    const auto m = static_cast<std::int64_t>(columns);
+    s.column_start = static_cast<std::uint32_t>(((first % m) + m) % m);
+    s.column_count = static_cast<std::uint32_t>(count);
+  }
+  return true;
+}
+
+// Rings whose elevation can meet the object; false when none can. tan(elevation) =
+// z / rho with z in [z_lo, z_hi] and the horizontal distance rho bounded by the
+// disc around the centroid that holds every vertex.
+bool ring_range(const Extent& e, const std::vector<double>& tans, Span& s) {
+  const double rho_c = std::hypot(e.cx, e.cy);
+  const double rho_lo = std::max(0.0, rho_c - e.radius_xy);
+  const double rho_hi = rho_c + e.radius_xy;
+  const double inf = std::numeric_limits<double>::infinity();
+  double tan_hi = 0.0;
+  double tan_lo = 0.0;
+  if (e.z_hi >= 0.0) {
+    tan_hi = rho_lo > 0.0 ? e.z_hi / rho_lo : inf;
+  } else {
+    tan_hi = e.z_hi / rho_hi;
+  }
+  if (e.z_lo <= 0.0) {
+    tan_lo = rho_lo > 0.0 ? e.z_lo / rho_lo : -inf;
+  } else {
+    tan_lo = e.z_lo / rho_hi;
+  }
+  tan_lo -= kTanMargin * (1.0 + std::abs(tan_lo));
+  tan_hi += kTanMargin * (1.0 + std::abs(tan_hi));
+  const auto first = std::lower_bound(tans.begin(), tans.end(), tan_lo) - tans.begin();
+  const auto end = std::upper_bound(tans.begin(), tans.end(), tan_hi) - tans.begin();
+  if (end <= first) return false;
+  s.ring_lo = static_cast<std::uint16_t>(first);
+  s.ring_hi = static_cast<std::uint16_t>(end - 1);
+  return true;
+}
+
 }  // namespace
 
 // The scan loops; a friend of LidarSimulator for its ray tables.
@@ -121,7 +218,11 @@ class LidarScanRunner {
  public:
   LidarScanRunner(const LidarSimulator& sim, const LidarScene& scene,
                   const Rigid3& world_from_sensor, std::mt19937_64& rng, LidarScan& out)
-      : sim_(sim), cfg_(sim.config_), scene_(scene), pose_(world_from_sensor), noise_(rng),
+      : sim_(sim),
+        cfg_(sim.config_),
+        scene_(scene),
+        pose_(world_from_sensor),
+        noise_(rng),
         out_(out) {
     out_.points.clear();
     const std::size_t rays = std::size_t{cfg_.channels} * cfg_.azimuth_columns;
@@ -154,7 +255,8 @@ class LidarScanRunner {
       for (std::uint32_t e = occluder_buckets_.offsets[col];
            e < occluder_buckets_.offsets[col + 1U]; ++e) {
         const Span& s = occluder_buckets_.entries[e];
-        for (std::uint32_t ring = s.ring_lo; ring <= s.ring_hi; ++ring) test_occluder(s.object, ring);
+        for (std::uint32_t ring = s.ring_lo; ring <= s.ring_hi; ++ring)
+          test_occluder(s.object, ring);
       }
       for (std::uint32_t e = box_buckets_.offsets[col]; e < box_buckets_.offsets[col + 1U]; ++e) {
         const Span& s = box_buckets_.entries[e];
@@ -193,7 +295,7 @@ class LidarScanRunner {
     }
   }
 
-  double limit(std::uint32_t ring) const { return std::min(best_[ring].t, cfg_.max_range_m); }
+  [[nodiscard]] double limit(std::uint32_t ring) const { return std::min(best_[ring].t, cfg_.max_range_m); }
 
   void test_occluder(std::size_t i, std::uint32_t ring) {
     RayHit h;
@@ -279,93 +381,13 @@ class LidarScanRunner {
 // or nullopt when no ray can reach it. Each object is inside the hull of its
 // vertices, so culling by the hull never misses a hit.
 std::optional<Span> LidarScanRunner::span_of(const Vec3* v, std::size_t n) const {
-  double cx = 0.0;
-  double cy = 0.0;
-  double cz = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    cx += v[i].x;
-    cy += v[i].y;
-    cz += v[i].z;
+  const Extent e = extent_of(v, n);
+  if (std::sqrt(e.cx * e.cx + e.cy * e.cy + e.cz * e.cz) - e.radius > cfg_.max_range_m) {
+    return std::nullopt;
   }
-  cx /= static_cast<double>(n);
-  cy /= static_cast<double>(n);
-  cz /= static_cast<double>(n);
-  double r3 = 0.0;
-  double r_xy = 0.0;
-  double z_lo = v[0].z;
-  double z_hi = v[0].z;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = v[i].x - cx;
-    const double dy = v[i].y - cy;
-    const double dz = v[i].z - cz;
-    r3 = std::max(r3, std::sqrt(dx * dx + dy * dy + dz * dz));
-    r_xy = std::max(r_xy, std::hypot(dx, dy));
-    z_lo = std::min(z_lo, v[i].z);
-    z_hi = std::max(z_hi, v[i].z);
-  }
-  if (std::sqrt(cx * cx + cy * cy + cz * cz) - r3 > cfg_.max_range_m) return std::nullopt;
-
-  // Azimuth: the vertices' angles relative to the first one. If they fit in an arc
-  // shorter than pi, the hull lies in that wedge; otherwise it may surround the
-  // sensor's z axis and every column is a candidate.
-  const std::uint32_t columns = cfg_.azimuth_columns;
   Span s;
-  s.column_start = 0;
-  s.column_count = columns;
-  bool full = false;
-  const double ref = std::atan2(v[0].y, v[0].x);
-  double lo = 0.0;
-  double hi = 0.0;
-  for (std::size_t i = 0; i < n && !full; ++i) {
-    if (std::hypot(v[i].x, v[i].y) < 1e-9) {
-      full = true;
-      break;
-    }
-    double d = std::atan2(v[i].y, v[i].x) - ref;
-    if (d > kPi) d -= kTwoPi;
-    if (d <= -kPi) d += kTwoPi;
-    lo = std::min(lo, d);
-    hi = std::max(hi, d);
-  }
-  if (!full && hi - lo < kPi - kAngleMarginRad) {
-    const double step = kTwoPi / columns;
-    const auto first = static_cast<std::int64_t>(std::ceil((ref + lo - kAngleMarginRad) / step));
-    const auto last = static_cast<std::int64_t>(std::floor((ref + hi + kAngleMarginRad) / step));
-    if (last < first) return std::nullopt;  // falls between two columns
-    const auto count = static_cast<std::uint64_t>(last - first + 1);
-    if (count < columns) {
-      const std::int64_t m = static_cast<std::int64_t>(columns);
-      s.column_start = static_cast<std::uint32_t>(((first % m) + m) % m);
-      s.column_count = static_cast<std::uint32_t>(count);
-    }
-  }
-
-  // Elevation: tan = z / rho with z in [z_lo, z_hi] and rho (horizontal distance in
-  // the sensor frame) in [rho_lo, rho_hi], bounded by the disc around the centroid.
-  const double rho_c = std::hypot(cx, cy);
-  const double rho_lo = std::max(0.0, rho_c - r_xy);
-  const double rho_hi = rho_c + r_xy;
-  const double inf = std::numeric_limits<double>::infinity();
-  double tan_hi = 0.0;
-  double tan_lo = 0.0;
-  if (z_hi >= 0.0) {
-    tan_hi = rho_lo > 0.0 ? z_hi / rho_lo : inf;
-  } else {
-    tan_hi = z_hi / rho_hi;
-  }
-  if (z_lo <= 0.0) {
-    tan_lo = rho_lo > 0.0 ? z_lo / rho_lo : -inf;
-  } else {
-    tan_lo = z_lo / rho_hi;
-  }
-  tan_lo -= kTanMargin * (1.0 + std::abs(tan_lo));
-  tan_hi += kTanMargin * (1.0 + std::abs(tan_hi));
-  const auto& tans = sim_.tan_elevation_;
-  const auto first_ring = std::lower_bound(tans.begin(), tans.end(), tan_lo) - tans.begin();
-  const auto end_ring = std::upper_bound(tans.begin(), tans.end(), tan_hi) - tans.begin();
-  if (end_ring <= first_ring) return std::nullopt;
-  s.ring_lo = static_cast<std::uint16_t>(first_ring);
-  s.ring_hi = static_cast<std::uint16_t>(end_ring - 1);
+  if (!column_range(v, n, cfg_.azimuth_columns, s)) return std::nullopt;
+  if (!ring_range(e, sim_.tan_elevation_, s)) return std::nullopt;
   return s;
 }
 
@@ -401,8 +423,8 @@ void LidarScanRunner::build_buckets() {
     for (const double sx : {-hl, hl}) {
       for (const double sy : {-hw, hw}) {
         for (const double z : {b.z_m - 0.5 * b.height_m, b.z_m + 0.5 * b.height_m}) {
-          corners[k++] = pose_.apply_inverse(
-              {b.x_m + c * sx - sn * sy, b.y_m + sn * sx + c * sy, z});
+          corners[k++] =
+              pose_.apply_inverse({b.x_m + c * sx - sn * sy, b.y_m + sn * sx + c * sy, z});
         }
       }
     }

@@ -39,8 +39,7 @@ std::optional<std::string> check_lidar_config(const LidarConfig& c) {
     return problem("upper_elevation_deg", c.upper_elevation_deg, "in (-90, 90)");
   }
   if (!(c.lower_elevation_deg > -90.0 && c.lower_elevation_deg <= c.upper_elevation_deg)) {
-    return problem("lower_elevation_deg", c.lower_elevation_deg,
-                   "in (-90, upper_elevation_deg]");
+    return problem("lower_elevation_deg", c.lower_elevation_deg, "in (-90, upper_elevation_deg]");
   }
   if (!(c.min_range_m >= 0.0 && std::isfinite(c.min_range_m))) {
     return problem("min_range_m", c.min_range_m, ">= 0");
@@ -50,9 +49,9 @@ std::optional<std::string> check_lidar_config(const LidarConfig& c) {
   }
   const LidarMount& m = c.mount;
   for (const auto& [key, value] :
-       {std::pair{"mount.x_m", m.x_m}, std::pair{"mount.y_m", m.y_m},
-        std::pair{"mount.z_m", m.z_m}, std::pair{"mount.roll_deg", m.roll_deg},
-        std::pair{"mount.pitch_deg", m.pitch_deg}, std::pair{"mount.yaw_deg", m.yaw_deg}}) {
+       {std::pair{"mount.x_m", m.x_m}, std::pair{"mount.y_m", m.y_m}, std::pair{"mount.z_m", m.z_m},
+        std::pair{"mount.roll_deg", m.roll_deg}, std::pair{"mount.pitch_deg", m.pitch_deg},
+        std::pair{"mount.yaw_deg", m.yaw_deg}}) {
     if (!std::isfinite(value)) return problem(key, value, "a finite number");
   }
   if (!(c.rate_hz > 0.0 && std::isfinite(c.rate_hz))) {
@@ -64,9 +63,10 @@ std::optional<std::string> check_lidar_config(const LidarConfig& c) {
   if (!in_range(c.dropout_probability, 0.0, 1.0)) {
     return problem("dropout_probability", c.dropout_probability, "in [0, 1]");
   }
-  for (const auto& [key, value] : {std::pair{"ground_reflectivity", c.ground_reflectivity},
-                                   std::pair{"participant_reflectivity", c.participant_reflectivity},
-                                   std::pair{"occluder_reflectivity", c.occluder_reflectivity}}) {
+  for (const auto& [key, value] :
+       {std::pair{"ground_reflectivity", c.ground_reflectivity},
+        std::pair{"participant_reflectivity", c.participant_reflectivity},
+        std::pair{"occluder_reflectivity", c.occluder_reflectivity}}) {
     if (!in_range(value, 0.0, 1.0)) return problem(key, value, "in [0, 1]");
   }
   return std::nullopt;

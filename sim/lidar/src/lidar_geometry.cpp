@@ -13,9 +13,11 @@ Rigid3 to_rigid(const Pose3& pose) {
   const double sy = std::sin(pose.yaw_rad);
   Rigid3 t;
   // Rz(yaw) * Ry(pitch) * Rx(roll), multiplied out.
+  // clang-format off
   t.rotation = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
                 sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
                 -sp,     cp * sr,                cp * cr};
+  // clang-format on
   t.translation = {pose.x_m, pose.y_m, pose.z_m};
   return t;
 }

@@ -86,9 +86,11 @@ class LidarSimulator {
   /// One revolution from `world_from_sensor` (sensor_in_world(carrier, mount)).
   /// `out` is overwritten; its capacity is reused, so keep one per sensor. The
   /// participant with id `ignore_id`, if any, is invisible (the carrier itself).
-  /// Draws from `rng` for each hit that survives the min range: one uniform for
-  /// dropout if dropout_probability > 0, then, if kept, one normal if the noise is
-  /// > 0. A noisy range outside [min_range, max_range] is discarded.
+  /// For each hit at or beyond min_range, in firing order, it draws from `rng`: a
+  /// uniform for dropout if dropout_probability > 0, then, if the return is kept
+  /// and the noise is > 0, a normal (polar method: two uniforms per pair of normals,
+  /// with rejection). So how far `rng` advances depends on the scene. A noisy range
+  /// outside [min_range, max_range] is discarded.
   void scan(const LidarScene& scene, const Rigid3& world_from_sensor, std::mt19937_64& rng,
             LidarScan& out, std::optional<ParticipantId> ignore_id = std::nullopt) const;
 
