@@ -1,13 +1,18 @@
-# CommonRoad 2020a XML reader (lanelets, dynamic obstacles) and lanelet -> LaneGraph.
-# tinyxml2 is a private dependency: it never appears in the public header.
+# cooperrisk_io: CommonRoad 2020a XML reader (lanelets, dynamic obstacles), lanelet ->
+# LaneGraph, and the tracks CSV reader/writer. tinyxml2 is a private dependency: it never
+# appears in a public header.
 find_library(TINYXML2_LIBRARY tinyxml2 REQUIRED)
 find_path(TINYXML2_INCLUDE_DIR tinyxml2.h REQUIRED)
 
 add_library(cooperrisk_io STATIC
   src/commonroad_reader.cpp
-  src/commonroad_lane_graph.cpp)
+  src/commonroad_lane_graph.cpp
+  src/text_file.cpp
+  src/tracks_csv.cpp
+  src/tracks_convert.cpp)
 add_library(cooperrisk::io ALIAS cooperrisk_io)
 target_include_directories(cooperrisk_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(cooperrisk_io SYSTEM PRIVATE ${TINYXML2_INCLUDE_DIR})
 target_compile_features(cooperrisk_io PUBLIC cxx_std_20)
-target_link_libraries(cooperrisk_io PUBLIC cooperrisk_map PRIVATE ${TINYXML2_LIBRARY} cooperrisk_warnings)
+target_link_libraries(cooperrisk_io PUBLIC cooperrisk_map cooperrisk_msg
+                      PRIVATE ${TINYXML2_LIBRARY} cooperrisk_warnings)
