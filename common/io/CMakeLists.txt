@@ -16,3 +16,12 @@ target_include_directories(cooperrisk_io SYSTEM PRIVATE ${TINYXML2_INCLUDE_DIR})
 target_compile_features(cooperrisk_io PUBLIC cxx_std_20)
 target_link_libraries(cooperrisk_io PUBLIC cooperrisk_map cooperrisk_msg
                       PRIVATE ${TINYXML2_LIBRARY} cooperrisk_warnings)
+
+# cooperrisk_io_opv2v: CARLA <-> right-handed transforms (the OPV2V folder reader follows).
+add_library(cooperrisk_io_opv2v STATIC
+  src/carla_transform.cpp)
+add_library(cooperrisk::io_opv2v ALIAS cooperrisk_io_opv2v)
+target_include_directories(cooperrisk_io_opv2v PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(cooperrisk_io_opv2v PUBLIC cxx_std_20)
+target_link_libraries(cooperrisk_io_opv2v PUBLIC cooperrisk_io cooperrisk_msg
+                      PRIVATE cooperrisk_warnings)
