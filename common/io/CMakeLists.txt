@@ -17,11 +17,20 @@ target_compile_features(cooperrisk_io PUBLIC cxx_std_20)
 target_link_libraries(cooperrisk_io PUBLIC cooperrisk_map cooperrisk_msg
                       PRIVATE ${TINYXML2_LIBRARY} cooperrisk_warnings)
 
-# cooperrisk_io_opv2v: CARLA <-> right-handed transforms (the OPV2V folder reader follows).
+# cooperrisk_io_opv2v: OPV2V / V2X-Real / V2XPnP folders (YAML + PCD/BIN LiDAR) and the
+# CARLA <-> right-handed transforms. A separate target because PCL's io library drags in
+# VTK, Boost and OpenNI at link time; users of the CommonRoad/CSV readers do not pay for it.
+# yaml-cpp and PCL are private: no public header includes them.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 add_library(cooperrisk_io_opv2v STATIC
-  src/carla_transform.cpp)
+  src/carla_transform.cpp
+  src/opv2v_dataset.cpp
+  src/opv2v_yaml.cpp
+  src/opv2v_point_cloud.cpp
+  src/opv2v_pcd.cpp
+  src/pcd_header.cpp)
 add_library(cooperrisk::io_opv2v ALIAS cooperrisk_io_opv2v)
 target_include_directories(cooperrisk_io_opv2v PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(cooperrisk_io_opv2v PUBLIC cxx_std_20)
 target_link_libraries(cooperrisk_io_opv2v PUBLIC cooperrisk_io cooperrisk_msg
-                      PRIVATE cooperrisk_warnings)
+                      PRIVATE yaml-cpp pcl_common pcl_io cooperrisk_warnings)
