@@ -1,2 +1,3 @@
 add_subdirectory(traffic)
 add_subdirectory(lidar)
+add_subdirectory(scenario)

@@ -1,4 +1,6 @@
 cooperrisk_add_gtest(sim_idm_test SOURCES idm_test.cpp LIBRARIES cooperrisk_traffic LABELS unit)
+cooperrisk_add_gtest(sim_traffic_sim_test SOURCES traffic_sim_test.cpp
+                     LIBRARIES cooperrisk_scenario LABELS unit)
 cooperrisk_add_gtest(sim_lidar_config_test SOURCES lidar_config_test.cpp
                      LIBRARIES cooperrisk_lidar cooperrisk_core LABELS unit)
 cooperrisk_add_gtest(sim_lidar_ray_cast_test SOURCES lidar_ray_cast_test.cpp
@@ -15,3 +17,4 @@ if(COOPERRISK_BUILD_BENCHMARKS)
   add_test(NAME bench_lidar_smoke COMMAND cooperrisk_lidar_bench --benchmark_min_time=0.01)
   set_tests_properties(bench_lidar_smoke PROPERTIES LABELS unit)
 endif()
+cooperrisk_add_gtest(sim_layout_test SOURCES layout_test.cpp LIBRARIES cooperrisk_scenario LABELS unit)
