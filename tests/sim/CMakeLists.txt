@@ -18,3 +18,6 @@ if(COOPERRISK_BUILD_BENCHMARKS)
   set_tests_properties(bench_lidar_smoke PROPERTIES LABELS unit)
 endif()
 cooperrisk_add_gtest(sim_layout_test SOURCES layout_test.cpp LIBRARIES cooperrisk_scenario LABELS unit)
+cooperrisk_add_gtest(sim_world_test SOURCES world_test.cpp LIBRARIES cooperrisk_world LABELS unit)
+target_compile_definitions(sim_world_test PRIVATE
+  COOPERRISK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")

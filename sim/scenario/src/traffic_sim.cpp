@@ -19,6 +19,9 @@ constexpr double kPedestrianWarningM = 3.0;
 constexpr double kZoneMarginS = 0.5;
 // Clearance times assume this share of a driver's maximum acceleration (a late estimate).
 constexpr double kClearAccelShare = 0.75;
+// Room add_vehicle() clears on the approach around a placed vehicle [m].
+constexpr double kClearBehindM = 60.0;
+constexpr double kClearAheadM = 30.0;
 // Below this speed [m/s] drivers pulling away do not dawdle.
 constexpr double kDawdleMinSpeedMps = 2.0;
 // Pedestrians stand at the kerb this long [s] (uniform) before they look for a gap.
@@ -949,10 +952,11 @@ std::optional<std::uint32_t> TrafficSim::add_vehicle(const VehicleRequest& r, st
   v.agent_id = r.agent_id;
   v.dim = {r.length_m, r.width_m, r.height_m};
   const double s = stop_s - r.distance_to_stop_line_m - r.length_m / 2.0;
-  // Clear the spot: remove vehicles within a safe distance of it on the approach.
+  // Clear the spot: remove the vehicles on the approach from kClearBehindM behind it to
+  // kClearAheadM ahead of it (followers close behind could not brake for it).
   std::erase_if(m.vehicles, [&](const Impl::Vehicle& o) {
     if (!o.agent_id.empty() || o.route[o.index] != approach) return false;
-    return std::abs(o.s - s) < (o.dim.length + v.dim.length) / 2.0 + 25.0;
+    return o.s > s - kClearBehindM && o.s < s + kClearAheadM;
   });
   const std::vector<LaneId> route = m.full_route(from, to);
   const double speed = r.speed_mps.value_or(v.idm.desired_speed_mps);
