@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
             << ", \"wall_time_s\": " << result.wall_time_s
             << ", \"plans_applied\": " << c.plans_applied
             << ", \"stale_plan_ticks\": " << c.stale_plan_ticks
+            << ", \"republished\": " << c.republished
             << ", \"ok\": " << (result.ok ? "true" : "false") << "}\n";
   if (!result.ok) {
     std::cerr << "cooperrisk-world: " << result.error << "\n";

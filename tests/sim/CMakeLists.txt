@@ -21,3 +21,11 @@ cooperrisk_add_gtest(sim_layout_test SOURCES layout_test.cpp LIBRARIES cooperris
 cooperrisk_add_gtest(sim_world_test SOURCES world_test.cpp LIBRARIES cooperrisk_world LABELS unit)
 target_compile_definitions(sim_world_test PRIVATE
   COOPERRISK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+
+if(COOPERRISK_BUILD_BENCHMARKS)
+  add_executable(cooperrisk_sim_bench ${PROJECT_SOURCE_DIR}/tests/bench/sim_bench.cpp)
+  target_link_libraries(cooperrisk_sim_bench PRIVATE cooperrisk_world benchmark::benchmark
+                        cooperrisk_warnings)
+  add_test(NAME bench_sim_smoke COMMAND cooperrisk_sim_bench --benchmark_min_time=0.01)
+  set_tests_properties(bench_sim_smoke PROPERTIES LABELS unit)
+endif()

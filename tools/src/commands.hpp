@@ -11,6 +11,8 @@ namespace cooperrisk::tools {
 void add_demo_command(CLI::App& app, int& exit_code);
 /// `cooperrisk bench bus`, and the hidden `cooperrisk echo` process of demo and bench.
 void add_bench_command(CLI::App& app, int& exit_code);
+/// `cooperrisk watch`: the world's clock and ground truth; lock-step participant.
+void add_watch_command(CLI::App& app, int& exit_code);
 /// `cooperrisk config defaults|check`.
 void add_config_command(CLI::App& app, int& exit_code);
 

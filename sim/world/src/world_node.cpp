@@ -30,6 +30,7 @@ std::string validate(const WorldNodeConfig& c) {
   };
   for (const std::string& e : {range("rate_hz", c.rate_hz, 0.1, 1000.0),
                                range("lock_step_timeout_s", c.lock_step_timeout_s, 0.01, 3600.0),
+                               range("lock_step_resend_s", c.lock_step_resend_s, 0.001, 60.0),
                                range("wheelbase_m", c.wheelbase_m, 0.5, 20.0),
                                range("plan_timeout_s", c.plan_timeout_s, 0.0, 60.0),
                                range("fallback_decel_mps2", c.fallback_decel_mps2, 0.0, 12.0)}) {
@@ -126,13 +127,16 @@ void WorldNode::publish_next_tick() {
     source_.advance_to(t);
   }
   const std::int64_t stamp = to_ns(t);
-  clock_pub_.publish({stamp, next_tick_});
-  msg::GroundTruth truth;
+  // Ground truth before the clock: a node that acts on clock k has the truth of tick k.
+  msg::GroundTruth& truth = last_truth_;
   truth.stamp_ns = stamp;
   truth.frame = next_tick_;
   truth.objects = source_.objects();
   truth_pub_.publish(truth);
-  msg::Status status;
+  last_clock_ = {stamp, next_tick_};
+  clock_pub_.publish(last_clock_);
+  msg::Status& status = last_status_;
+  status = {};
   status.node_name = config_.node_name;
   status.stamp_ns = stamp;
   status.health = msg::Health::kOk;
@@ -143,6 +147,15 @@ void WorldNode::publish_next_tick() {
   status_pub_.publish(status);
   ++next_tick_;
   ++counters_.ticks;
+}
+
+void WorldNode::republish_last_tick() {
+  if (next_tick_ == 0) return;
+  // Ground truth first: a peer that reports on the clock has the truth of its tick.
+  truth_pub_.publish(last_truth_);
+  clock_pub_.publish(last_clock_);
+  status_pub_.publish(last_status_);
+  ++counters_.republished;
 }
 
 RunResult run_world(bus::Bus& bus, WorldNode& node, WorldSource& source, double duration_s,
@@ -156,7 +169,14 @@ RunResult run_world(bus::Bus& bus, WorldNode& node, WorldSource& source, double 
     // Lock-step: wait (spinning) until every peer has reported the previous tick.
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration<double>(node.config().lock_step_timeout_s);
+    auto resend = std::chrono::steady_clock::now() +
+                  std::chrono::duration<double>(node.config().lock_step_resend_s);
     while (!node.peers_caught_up()) {
+      if (std::chrono::steady_clock::now() > resend) {
+        node.republish_last_tick();
+        resend += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(node.config().lock_step_resend_s));
+      }
       if (std::chrono::steady_clock::now() > deadline) {
         result.ok = false;
         result.error =

@@ -6,7 +6,8 @@
 //
 // Lock-step protocol: a node that is listed in lock_step_nodes publishes, after it has
 // processed the Clock of tick k, a Status with node_name = its name and a counter named
-// "tick" with value k (see report_tick()).
+// "tick" with value k (see report_tick()). While waiting, the world publishes the last
+// tick again every lock_step_resend_s, so a report is never lost for good.
 // Threading: one thread calls publish_next_tick()/run_world() and spins the bus.
 
 #include <chrono>
@@ -29,6 +30,8 @@ struct WorldNodeConfig {
   std::vector<std::string> lock_step_nodes;
   /// How long to wait for lock-step reports before giving up [s, wall time].
   double lock_step_timeout_s = 30.0;
+  /// While waiting for lock-step reports, publish the last tick again this often [s].
+  double lock_step_resend_s = 0.5;
   /// CAVs follow their plans (closed loop); otherwise the source moves them (open loop).
   bool closed_loop = false;
   double wheelbase_m = 2.8;
@@ -42,6 +45,8 @@ struct WorldNodeConfig {
     v("rate_hz", rate_hz, "ticks per second of sim time");
     v("lock_step_nodes", lock_step_nodes, "nodes that must report each tick (lock-step)");
     v("lock_step_timeout_s", lock_step_timeout_s, "wall-time wait for lock-step reports [s]");
+    v("lock_step_resend_s", lock_step_resend_s,
+      "re-publish the last tick this often while waiting [s]");
     v("closed_loop", closed_loop, "CAVs follow v2x/plan (kinematic bicycle)");
     v("wheelbase_m", wheelbase_m, "closed loop: CAV wheelbase [m]");
     v("plan_timeout_s", plan_timeout_s, "closed loop: plans older than this are stale [s]");
@@ -61,6 +66,7 @@ struct WorldCounters {
   std::uint64_t plans_applied = 0;     ///< CAV-ticks moved by a fresh plan
   std::uint64_t stale_plan_ticks = 0;  ///< CAV-ticks with no fresh plan (fallback braking)
   std::uint64_t lock_step_timeouts = 0;
+  std::uint64_t republished = 0;  ///< ticks published again while waiting for peers
 };
 
 class WorldNode {
@@ -71,6 +77,9 @@ class WorldNode {
   /// (in closed loop, first moving the CAVs along their plans) and publishes Clock,
   /// GroundTruth and the node's Status.
   void publish_next_tick();
+  /// Publishes the last tick's Clock, GroundTruth and Status again (unchanged). Lock-step
+  /// peers that joined late, or whose first sample was lost during discovery, get it.
+  void republish_last_tick();
   /// True when every lock-step node has reported the last published tick (always true
   /// without lock-step nodes).
   [[nodiscard]] bool peers_caught_up() const;
@@ -93,6 +102,9 @@ class WorldNode {
   std::map<std::string, std::uint64_t> reported_;  // lock-step node -> last tick reported
   std::map<std::string, msg::Plan> plans_;         // ego id -> latest plan
   std::uint64_t next_tick_ = 0;
+  msg::Clock last_clock_;
+  msg::GroundTruth last_truth_;
+  msg::Status last_status_;
   WorldCounters counters_;
 };
 
