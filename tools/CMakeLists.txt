@@ -3,9 +3,15 @@
 add_library(cooperrisk_tools STATIC
   src/bench_command.cpp src/bus_bench.cpp src/config_command.cpp src/demo_command.cpp
   src/demo_scene.cpp
-  src/echo.cpp src/subprocess.cpp src/watch_command.cpp)
-target_include_directories(cooperrisk_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cooperrisk_tools PUBLIC cooperrisk_bus_factory CLI11::CLI11
+  src/demo_world.cpp src/echo.cpp src/scene_svg.cpp src/subprocess.cpp src/watch_command.cpp)
+target_include_directories(cooperrisk_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The demo's embedded default scenario: the shipped file, compiled in.
+set(default_scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/crossroad_signal.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${default_scenario})
+file(READ ${default_scenario} DEFAULT_SCENARIO_YAML)
+configure_file(src/default_scenario.hpp.in generated/default_scenario.hpp @ONLY)
+target_link_libraries(cooperrisk_tools PUBLIC cooperrisk_bus_factory cooperrisk_world CLI11::CLI11
                       nlohmann_json::nlohmann_json PRIVATE cooperrisk_warnings)
 
 add_executable(cooperrisk cooperrisk/main.cpp)

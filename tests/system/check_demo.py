@@ -20,3 +20,13 @@ with tempfile.TemporaryDirectory() as out:
     bad = [r for r in rows if r["error"] or r["received_equal"] != r["sent"] or r["sent"] == 0]
     if len(pairs) != 5 or len(types) != 9 or bad or not report["ok"]:
         sys.exit(f"pairs {sorted(pairs)}, types {sorted(types)}, failed rows {bad}")
+    # The world stage: 10 s of the default scenario at 10 Hz, every ground truth
+    # delivered, a populated scene, a picture.
+    world = json.loads((pathlib.Path(out) / "world.json").read_text())
+    if not world.get("ok") or world.get("ticks") != 101 or world.get("ground_truth_received") != 101:
+        sys.exit(f"world stage: {world}")
+    if world.get("most_participants", 0) < 10 or world.get("agents") != 4:
+        sys.exit(f"world stage scene too small: {world}")
+    svg = pathlib.Path(world["picture"]).read_text()
+    if not svg.startswith("<svg") or svg.count("<rect") < 10 or "cav1" not in svg:
+        sys.exit("world.svg is not a picture of the scene")

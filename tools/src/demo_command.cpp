@@ -5,19 +5,19 @@
 
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
-
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "commands.hpp"
 #include "cooperrisk/bus/bus_factory.hpp"
 #include "demo_scene.hpp"
+#include "demo_world.hpp"
 #include "echo.hpp"
 #include "subprocess.hpp"
 #include "wire_size.hpp"
@@ -96,7 +96,8 @@ std::size_t count_equal_per_key(std::vector<T> sent, std::vector<T> got) {
   std::stable_sort(sent.begin(), sent.end(), by_key);
   std::stable_sort(got.begin(), got.end(), by_key);
   std::size_t equal = 0;
-  for (std::size_t i = 0; i < std::min(sent.size(), got.size()); ++i) equal += sent[i] == got[i] ? 1 : 0;
+  for (std::size_t i = 0; i < std::min(sent.size(), got.size()); ++i)
+    equal += sent[i] == got[i] ? 1 : 0;
   return equal;
 }
 
@@ -110,16 +111,18 @@ Crossing cross(bus::Bus& b, const std::string& pair, const std::string& prefix,
   std::vector<T> got;
   bool handshake_echoed = false;
   double max_rtt = 0;
-  auto s = b.subscribe<T>(pong_topic<T>(prefix), echo_qos(), [&](const T& m, const bus::SampleInfo& info) {
-    if (stamp_of(m) == kHandshakeStamp) {
-      handshake_echoed = true;
-      return;
-    }
-    got.push_back(m);
-    max_rtt = std::max(max_rtt, (SystemClock::wall_now_ns() - info.source_stamp_ns) * 1e-3);
-  });
+  auto s = b.subscribe<T>(
+      pong_topic<T>(prefix), echo_qos(), [&](const T& m, const bus::SampleInfo& info) {
+        if (stamp_of(m) == kHandshakeStamp) {
+          handshake_echoed = true;
+          return;
+        }
+        got.push_back(m);
+        max_rtt = std::max(max_rtt, (SystemClock::wall_now_ns() - info.source_stamp_ns) * 1e-3);
+      });
   auto p = b.advertise<T>(ping_topic<T>(prefix), echo_qos());
-  if (!spin_until(b, [&] { return p.status().matched > 0 && s.status().matched > 0; }, 20s)) {
+  if (!spin_until(
+          b, [&] { return p.status().matched > 0 && s.status().matched > 0; }, 20s)) {
     c.error = "never matched the echo";
     return c;
   }
@@ -130,7 +133,8 @@ Crossing cross(bus::Bus& b, const std::string& pair, const std::string& prefix,
   const auto give_up = std::chrono::steady_clock::now() + 20s;
   while (!handshake_echoed && std::chrono::steady_clock::now() < give_up) {
     p.publish(handshake);
-    spin_until(b, [&] { return handshake_echoed; }, 250ms);
+    spin_until(
+        b, [&] { return handshake_echoed; }, 250ms);
   }
   if (!handshake_echoed || !p.wait_for_acknowledgments(5s)) {
     c.error = "no echo of the handshake sample";
@@ -140,7 +144,8 @@ Crossing cross(bus::Bus& b, const std::string& pair, const std::string& prefix,
     c.sent += p.publish(m) ? 1 : 0;
     c.bytes += wire_size(m);
   }
-  if (!spin_until(b, [&] { return got.size() >= messages.size(); }, 20s)) {
+  if (!spin_until(
+          b, [&] { return got.size() >= messages.size(); }, 20s)) {
     c.error = "echoed " + std::to_string(got.size()) + "/" + std::to_string(messages.size());
   }
   c.received_equal = count_equal_per_key(messages, got);
@@ -164,9 +169,10 @@ std::string human_bytes(std::size_t b) {
 
 // All message types of the scene over one pair; the echo side as a process or,
 // for inproc, as legs on the same bus.
-std::vector<Crossing> check_pair(const PairSpec& pair, const DemoScene& scene, const bus::DdsConfig& dds,
-                                 const Clock& clock) {
-  const std::string prefix = "demo/" + std::to_string(::getpid()) + "/" + std::to_string(&pair - kPairs);
+std::vector<Crossing> check_pair(const PairSpec& pair, const DemoScene& scene,
+                                 const bus::DdsConfig& dds, const Clock& clock) {
+  const std::string prefix =
+      "demo/" + std::to_string(::getpid()) + "/" + std::to_string(&pair - kPairs);
   std::unique_ptr<Subprocess> echo_process;
   if (pair.remote != BusKind::kInProcess) {
     echo_process = std::make_unique<Subprocess>(
@@ -175,7 +181,8 @@ std::vector<Crossing> check_pair(const PairSpec& pair, const DemoScene& scene, c
   }
   auto b = bus::make_bus(pair.local, dds, "demo", clock);
   std::unique_ptr<EchoLegs> local_echo;
-  if (pair.remote == BusKind::kInProcess) local_echo = std::make_unique<EchoLegs>(*b, prefix, bus::Delivery::kSpin);
+  if (pair.remote == BusKind::kInProcess)
+    local_echo = std::make_unique<EchoLegs>(*b, prefix, bus::Delivery::kSpin);
   return {
       cross(*b, pair.name, prefix, std::vector{scene.clock}),
       cross(*b, pair.name, prefix, std::vector{scene.ground_truth}),
@@ -198,8 +205,10 @@ int run_demo(const std::string& output_dir) {
             << "bus pair (scene: 4-way crossing, 2 CAVs + 2 roadside units, "
             << scene.ground_truth.objects.size() << " participants; DDS on loopback, domain "
             << dds.domain_id << ")\n\n";
-  std::cout << std::left << std::setw(20) << "bus pair" << std::setw(22) << "message" << std::setw(9)
-            << "samples" << std::setw(11) << "size" << std::setw(16) << "max round trip" << "result\n";
+  std::cout << std::left << std::setw(20) << "bus pair" << std::setw(22) << "message"
+            << std::setw(9) << "samples" << std::setw(11) << "size" << std::setw(16)
+            << "max round trip"
+            << "result\n";
   std::vector<Crossing> all;
   bool ok = true;
   for (const auto& pair : kPairs) {
@@ -215,8 +224,8 @@ int run_demo(const std::string& output_dir) {
       std::ostringstream rtt;
       rtt << std::fixed << std::setprecision(0) << r.max_round_trip_us << " us";
       std::cout << std::setw(20) << r.pair << std::setw(22) << r.type << std::setw(9)
-                << (std::to_string(r.received_equal) + "/" + std::to_string(r.sent)) << std::setw(11)
-                << human_bytes(r.bytes) << std::setw(16) << rtt.str()
+                << (std::to_string(r.received_equal) + "/" + std::to_string(r.sent))
+                << std::setw(11) << human_bytes(r.bytes) << std::setw(16) << rtt.str()
                 << (r.error.empty() ? "ok" : "FAILED: " + r.error) << "\n";
       ok = ok && r.error.empty();
       all.push_back(r);
@@ -225,17 +234,45 @@ int run_demo(const std::string& output_dir) {
 
   std::filesystem::create_directories(output_dir);
   nlohmann::json j;
-  j["scene"] = {{"participants", scene.ground_truth.objects.size()}, {"agents", scene.agents.size()}};
+  j["scene"] = {{"participants", scene.ground_truth.objects.size()},
+                {"agents", scene.agents.size()}};
   for (const auto& r : all) {
-    j["crossings"].push_back({{"pair", r.pair}, {"type", r.type}, {"sent", r.sent},
-                              {"received_equal", r.received_equal}, {"bytes", r.bytes},
-                              {"max_round_trip_us", r.max_round_trip_us}, {"error", r.error}});
+    j["crossings"].push_back({{"pair", r.pair},
+                              {"type", r.type},
+                              {"sent", r.sent},
+                              {"received_equal", r.received_equal},
+                              {"bytes", r.bytes},
+                              {"max_round_trip_us", r.max_round_trip_us},
+                              {"error", r.error}});
   }
   j["ok"] = ok;
   const auto path = std::filesystem::path(output_dir) / "bus_check.json";
   std::ofstream(path) << j.dump(2) << "\n";
-  std::cout << "\n" << (ok ? "all messages crossed every bus intact" : "SOME CROSSINGS FAILED")
+  std::cout << "\n"
+            << (ok ? "all messages crossed every bus intact" : "SOME CROSSINGS FAILED")
             << "; wrote " << path.string() << "\n";
+
+  // The world: the embedded default scenario, published by the world node.
+  constexpr double kWorldSeconds = 10.0;
+  nlohmann::json world;
+  try {
+    world = run_demo_world(output_dir, kWorldSeconds);
+  } catch (const std::exception& e) {
+    world = {{"ok", false}, {"error", e.what()}};
+  }
+  std::ofstream(std::filesystem::path(output_dir) / "world.json") << world.dump(2) << "\n";
+  if (world.value("ok", false)) {
+    std::cout << "\nworld: scenario " << world["scenario"].get<std::string>() << ", "
+              << world["ticks"] << " ticks (" << kWorldSeconds << " s of sim time) in "
+              << std::fixed << std::setprecision(3) << world["wall_seconds"].get<double>()
+              << " s wall, up to " << world["most_participants"] << " participants, "
+              << world["agents"] << " V2X agents; picture: " << world["picture"].get<std::string>()
+              << "\n";
+  } else {
+    std::cout << "\nworld: FAILED: " << world.value("error", std::string("ground truth lost"))
+              << "\n";
+    ok = false;
+  }
   return ok ? 0 : 1;
 }
 
