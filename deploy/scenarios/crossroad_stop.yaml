@@ -1,6 +1,6 @@
 # Four-way all-way-stop crossroad: everyone stops, first come first served.
 name: crossroad_stop
-description: all-way-stop crossroad, 40 participants, CAVs north->south and west->north (right turn)
+description: all-way-stop crossroad, 40 participants, CAVs north->south and west->north (left turn)
 world: generated
 seed: 13
 duration_s: 60

@@ -216,7 +216,8 @@ struct LayoutResult {
   [[nodiscard]] bool ok() const { return layout.has_value(); }
 };
 
-/// Builds the layout. `seed` only varies the building heights. Deterministic.
+/// Builds the layout. `seed` only varies the building heights and where the parked cars
+/// stand. Deterministic.
 [[nodiscard]] LayoutResult build_layout(const LayoutConfig& config, std::uint64_t seed);
 
 /// Signal state of an approach at time t.

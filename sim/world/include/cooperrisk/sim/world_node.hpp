@@ -65,7 +65,6 @@ struct WorldCounters {
   std::uint64_t plans_received = 0;
   std::uint64_t plans_applied = 0;     ///< CAV-ticks moved by a fresh plan
   std::uint64_t stale_plan_ticks = 0;  ///< CAV-ticks with no fresh plan (fallback braking)
-  std::uint64_t lock_step_timeouts = 0;
   std::uint64_t republished = 0;  ///< ticks published again while waiting for peers
 };
 
