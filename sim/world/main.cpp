@@ -54,10 +54,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   SystemClock clock;
-  auto bus = bus::make_bus(
-      *bus::parse_bus_kind(bus_name),
-      loopback ? bus::loopback_dds_config(domain) : bus::DdsConfig{.domain_id = domain},
-      node_config.node_name, clock);
+  auto bus = bus::make_bus(*bus::parse_bus_kind(bus_name), bus::dds_config_for(domain, loopback),
+                           node_config.node_name, clock);
   sim::WorldNode node(*bus, *source, node_config);
   const sim::RunResult result = sim::run_world(
       *bus, node, *source, duration_s.value_or(scenario.duration_s), {real_time_factor, {}});

@@ -49,7 +49,9 @@ bool overlap(const ParticipantState& a, const ParticipantState& b) {
 }
 
 TEST(Overlap, HandComputedCases) {
-  ParticipantState a{.x_m = 0, .y_m = 0, .yaw_rad = 0, .length_m = 4, .width_m = 2};
+  ParticipantState a;
+  a.length_m = 4;
+  a.width_m = 2;
   ParticipantState b = a;
   b.x_m = 3.9;
   EXPECT_TRUE(overlap(a, b));
@@ -145,7 +147,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"crossroad_stop", LayoutKind::kCrossroad, JunctionControl::kAllWayStop},
                       Case{"t_junction", LayoutKind::kTJunction, JunctionControl::kSignal},
                       Case{"roundabout", LayoutKind::kRoundabout, JunctionControl::kSignal}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace
 }  // namespace cooperrisk::sim

@@ -118,7 +118,7 @@ TEST_P(ShippedScenario, SixtySecondsAreCollisionFreeWithHumanSpeeds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Deploy, ShippedScenario, ::testing::ValuesIn(shipped_scenarios()),
-                         [](const auto& info) { return info.param.stem().string(); });
+                         [](const auto& test) { return test.param.stem().string(); });
 
 TEST(Scenarios, AtLeastSixAcrossThreeLayoutsAndAHeldOutSuite) {
   std::set<LayoutKind> kinds;

@@ -28,10 +28,8 @@ struct WatchOptions {
 
 int run_watch(const WatchOptions& o) {
   SystemClock clock;
-  auto bus = bus::make_bus(
-      *bus::parse_bus_kind(o.bus),
-      o.loopback ? bus::loopback_dds_config(o.domain) : bus::DdsConfig{.domain_id = o.domain},
-      o.report_as.empty() ? "watch" : o.report_as, clock);
+  auto bus = bus::make_bus(*bus::parse_bus_kind(o.bus), bus::dds_config_for(o.domain, o.loopback),
+                           o.report_as.empty() ? "watch" : o.report_as, clock);
   auto status = bus->advertise<msg::Status>("v2x/status", bus::QoS::reliable());
   std::uint64_t received = 0, out_of_order = 0, last_tick = 0, truths = 0;
   std::int64_t first_tick = -1;

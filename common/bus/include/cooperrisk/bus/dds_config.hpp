@@ -62,4 +62,13 @@ struct DdsConfig {
   return c;
 }
 
+/// The defaults on `domain_id`, or loopback_dds_config() when `loopback` (what the
+/// --domain / --loopback command-line flags select).
+[[nodiscard]] inline DdsConfig dds_config_for(std::uint32_t domain_id, bool loopback) {
+  if (loopback) return loopback_dds_config(domain_id);
+  DdsConfig c;
+  c.domain_id = domain_id;
+  return c;
+}
+
 }  // namespace cooperrisk::bus
