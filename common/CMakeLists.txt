@@ -1,5 +1,6 @@
 add_subdirectory(core)
 add_subdirectory(msg)
+add_subdirectory(geometry)
 add_subdirectory(bus)
 add_subdirectory(map)
 add_subdirectory(io)

@@ -11,6 +11,7 @@ endfunction()
 
 add_subdirectory(support)
 add_subdirectory(core)
+add_subdirectory(geometry)
 add_subdirectory(map)
 add_subdirectory(io)
 add_subdirectory(sim)
