@@ -7,12 +7,11 @@ add_library(cooperrisk_world STATIC
 add_library(cooperrisk::world ALIAS cooperrisk_world)
 target_include_directories(cooperrisk_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(cooperrisk_world PUBLIC cxx_std_20)
-target_link_libraries(cooperrisk_world PUBLIC cooperrisk_scenario cooperrisk_bus PRIVATE cooperrisk_warnings)
+target_link_libraries(cooperrisk_world PUBLIC cooperrisk_scenario cooperrisk_world_replay cooperrisk_bus
+                      PRIVATE cooperrisk_warnings)
 
 add_executable(cooperrisk-world main.cpp)
 target_link_libraries(cooperrisk-world PRIVATE cooperrisk_world cooperrisk_bus_factory cooperrisk_core
                       CLI11::CLI11 cooperrisk_warnings)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/replay.cmake)
-  include(replay.cmake)
-endif()
+include(replay.cmake)

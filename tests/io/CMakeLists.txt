@@ -9,5 +9,5 @@ cooperrisk_add_gtest(io_opv2v_test SOURCES opv2v_test.cpp
 # A copy of the sample scenario (BSD-3, see data/LICENSE-commonroad-io.txt) lives in the tree.
 foreach(t io_commonroad_test io_tracks_csv_test)
   target_compile_definitions(${t} PRIVATE
-    COOPERRISK_IO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    COOPERRISK_IO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/deploy/data/commonroad")
 endforeach()

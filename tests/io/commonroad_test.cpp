@@ -1,4 +1,4 @@
-// Tests of the CommonRoad reader: the real NGSIM sample (a copy in tests/io/data) and
+// Tests of the CommonRoad reader: the real NGSIM sample (a copy in deploy/data/commonroad) and
 // hand-written documents for each error path.
 #include "cooperrisk/io/commonroad.hpp"
 

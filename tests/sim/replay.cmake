@@ -3,4 +3,4 @@
 cooperrisk_add_gtest(sim_replay_source_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/replay_source_test.cpp
                      LIBRARIES cooperrisk_world_replay cooperrisk_core LABELS unit)
 target_compile_definitions(sim_replay_source_test PRIVATE
-  COOPERRISK_REPLAY_TEST_DATA_DIR="${CMAKE_CURRENT_LIST_DIR}/../io/data")
+  COOPERRISK_REPLAY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/deploy/data/commonroad")

@@ -87,7 +87,7 @@ class CommonRoadReplayTest : public ::testing::Test {
   static ReplayAgentConfig rsu(const std::string& id, double x, double y, double yaw) {
     ReplayAgentConfig c;
     c.id = id;
-    c.kind = ReplayAgentKind::kRoadsideUnit;
+    c.kind = AgentKind::kRsu;
     c.x_m = x;
     c.y_m = y;
     c.yaw_rad = yaw;
@@ -224,9 +224,10 @@ TEST_F(CommonRoadReplayTest, ACavTakingOverAnObstacleIsThatObjectAndAnAgent) {
             (msg::Pose3{step3.x_m, step3.y_m, 0.0, 0.0, 0.0, step3.orientation_rad}));
   EXPECT_EQ(agents[0].speed_mps, step3.velocity_mps);
   EXPECT_EQ(find_object(objects, 560)->box.x_m, step3.x_m);
-  EXPECT_EQ(agents[1].kind, AgentKind::kRoadsideUnit);
+  EXPECT_EQ(agents[1].kind, AgentKind::kRsu);
   EXPECT_EQ(agents[1].object_id, 0U);
-  EXPECT_EQ(agents[1].pose, (msg::Pose3{1.0, 2.0, 0.0, 0.0, 0.0, 0.5}));
+  // An RSU's pose is its sensor mount: z = the mast height (default 5 m).
+  EXPECT_EQ(agents[1].pose, (msg::Pose3{1.0, 2.0, 5.0, 0.0, 0.0, 0.5}));
   EXPECT_FALSE(source->set_cav_state("rsu1", 0, 0, 0, 0));
   EXPECT_FALSE(source->set_cav_state("cav9", 0, 0, 0, 0));
 }
@@ -301,9 +302,9 @@ TEST(ReplayConfigTest, AgentsLoadFromYamlAndRoundTrip) {
       "  - {id: rsu1, kind: rsu, x_m: 1.5, y_m: -2, yaw_rad: 0.5, mast_height_m: 6}\n",
       "scenario.yaml");
   ASSERT_EQ(c.agents.size(), 2U);
-  EXPECT_EQ(c.agents[0].kind, ReplayAgentKind::kCav);
+  EXPECT_EQ(c.agents[0].kind, AgentKind::kCav);
   EXPECT_EQ(c.agents[0].take_over_obstacle_id, std::optional<std::int64_t>(560));
-  EXPECT_EQ(c.agents[1].kind, ReplayAgentKind::kRoadsideUnit);
+  EXPECT_EQ(c.agents[1].kind, AgentKind::kRsu);
   EXPECT_FALSE(c.agents[1].take_over_obstacle_id.has_value());
   EXPECT_EQ(c.agents[1].y_m, -2.0);
   EXPECT_EQ(c.agents[1].mast_height_m, 6.0);
@@ -518,7 +519,7 @@ TEST(Opv2vReplayTest, FramesAreTheUnionOfTheAgentsGroundTruth) {
 
   const auto agents = s.agents();
   ASSERT_EQ(agent_ids(agents), (std::vector<std::string>{"-1", "641"}));  // RSUs first
-  EXPECT_EQ(agents[0].kind, AgentKind::kRoadsideUnit);
+  EXPECT_EQ(agents[0].kind, AgentKind::kRsu);
   EXPECT_EQ(agents[0].object_id, 0U);
   EXPECT_NEAR(agents[0].pose.y_m, -40.0, kTol);  // lidar_pose
   EXPECT_NEAR(agents[0].pose.z_m, 5.0, kTol);

@@ -67,9 +67,9 @@ double percentile(std::vector<double> v, double q) {
 
 class ShippedScenario : public ::testing::TestWithParam<fs::path> {};
 
-// 60 s of every shipped scenario: nobody overlaps, the CAVs are in the ground truth,
-// the RSUs stand >= 4 m high, speeds and accelerations stay human (printed).
-TEST_P(ShippedScenario, SixtySecondsAreCollisionFreeWithHumanSpeeds) {
+// 60 s of every shipped scenario (a recording: all of it): nobody overlaps, the CAVs are in the
+// ground truth, the RSUs stand >= 4 m high, speeds and accelerations stay human (printed).
+TEST_P(ShippedScenario, SixtySecondsOrTheRecordingAreCollisionFreeWithHumanSpeeds) {
   const auto config = config::load_file<ScenarioConfig>(GetParam());
   std::string error;
   auto world = make_world(config, GetParam().string(), &error);
@@ -77,7 +77,10 @@ TEST_P(ShippedScenario, SixtySecondsAreCollisionFreeWithHumanSpeeds) {
   std::vector<double> speeds, accels;
   std::map<std::uint32_t, double> last_speed;
   std::size_t most = 0;
-  for (int tick = 0; tick <= 600; ++tick) {
+  // 60 s, or to the end of a recording.
+  const int ticks =
+      static_cast<int>(std::lround(std::min(60.0, world->end_time_s().value_or(60.0)) * 10.0));
+  for (int tick = 0; tick <= ticks; ++tick) {
     world->advance_to(tick * 0.1);
     const auto objects = world->objects();
     most = std::max(most, objects.size());
@@ -96,9 +99,8 @@ TEST_P(ShippedScenario, SixtySecondsAreCollisionFreeWithHumanSpeeds) {
       last_speed[o.object_id] = v;
     }
     const auto agents = world->agents();
-    ASSERT_EQ(agents.size(), config.agents.size());
     for (const AgentState& a : agents) {
-      if (a.kind == AgentKind::kRoadsideUnit) {
+      if (a.kind == AgentKind::kRsu) {
         EXPECT_GE(a.pose.z_m, 4.0);
         continue;
       }
@@ -107,14 +109,20 @@ TEST_P(ShippedScenario, SixtySecondsAreCollisionFreeWithHumanSpeeds) {
       ASSERT_NE(it, objects.end()) << a.agent_id << " missing from the ground truth";
       EXPECT_EQ(it->agent_id, a.agent_id);
     }
+    ASSERT_EQ(agents.size(), config.world == WorldKind::kGenerated ? config.agents.size()
+                                                                   : config.replay.agents.size());
   }
   std::cout << "[ stats    ] " << config.name << ": most participants " << most << ", speed p50 "
             << percentile(speeds, 0.5) << " p95 " << percentile(speeds, 0.95) << " max "
             << percentile(speeds, 1.0) << " m/s, accel p1 " << percentile(accels, 0.01) << " p99 "
             << percentile(accels, 0.99) << " m/s^2\n";
-  EXPECT_LE(percentile(speeds, 1.0), 21.0);
-  EXPECT_GE(percentile(accels, 0.0), -9.1);
-  EXPECT_LE(percentile(accels, 1.0), 1.6);
+  // Human ranges are a property of our traffic model; recordings keep their own (NGSIM's
+  // speeds are noisy: differentiated they reach +-20 m/s^2).
+  if (config.world == WorldKind::kGenerated) {
+    EXPECT_LE(percentile(speeds, 1.0), 21.0);
+    EXPECT_GE(percentile(accels, 0.0), -9.1);
+    EXPECT_LE(percentile(accels, 1.0), 1.6);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Deploy, ShippedScenario, ::testing::ValuesIn(shipped_scenarios()),
@@ -289,6 +297,32 @@ TEST_F(NodeFixture, ClosedLoopMovesTheCavAlongItsPlan) {
   EXPECT_NEAR(end.speed_mps, start.speed_mps + 0.5, 1e-9);
   EXPECT_EQ(node.counters().plans_applied, 5u);
   EXPECT_EQ(node.counters().stale_plan_ticks, 5u);  // cav2
+}
+
+}  // namespace
+}  // namespace cooperrisk::sim
+
+namespace cooperrisk::sim {
+namespace {
+
+TEST(Scenarios, ReplayErrorsNameTheKeyAndTheFile) {
+  auto config = config::load_file<ScenarioConfig>(kScenarios / "commonroad_peachtree.yaml");
+  std::string error;
+  ASSERT_NE(make_world(config, (kScenarios / "commonroad_peachtree.yaml").string(), &error),
+            nullptr)
+      << error;
+  config.replay.path = "no_such_file.xml";
+  EXPECT_EQ(make_world(config, (kScenarios / "x.yaml").string(), &error), nullptr);
+  EXPECT_NE(error.find("replay.path"), std::string::npos) << error;
+  EXPECT_NE(error.find("no_such_file.xml"), std::string::npos) << error;
+  config.replay.path.clear();
+  EXPECT_EQ(make_world(config, "x.yaml", &error), nullptr);
+  EXPECT_NE(error.find("replay.path"), std::string::npos) << error;
+  config = config::load_file<ScenarioConfig>(kScenarios / "commonroad_peachtree.yaml");
+  config.replay.agents[0].take_over_obstacle_id = 999;  // not in the recording
+  EXPECT_EQ(make_world(config, (kScenarios / "commonroad_peachtree.yaml").string(), &error),
+            nullptr);
+  EXPECT_NE(error.find("999"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -75,7 +75,7 @@ std::string scene_svg(const map::LaneGraph& graph,
   }
   for (const sim::AgentState& a : agents) {
     const double x = px(a.pose.x_m), y = py(a.pose.y_m);
-    if (a.kind == sim::AgentKind::kRoadsideUnit) {
+    if (a.kind == sim::AgentKind::kRsu) {
       s << "<polygon fill=\"#1565c0\" points=\"" << x << "," << y - 6 << " " << x - 5 << ","
         << y + 4 << " " << x + 5 << "," << y + 4 << "\"/>\n";
     }

@@ -130,7 +130,7 @@ Frame build_frame(const std::vector<io::Opv2vFrame>& files, const Opv2vReplayCon
   for (const auto& f : files) {
     AgentState& a = frame.agents.emplace_back();
     a.agent_id = opv2v_agent_id(f.agent_id);
-    a.kind = f.is_infrastructure ? AgentKind::kRoadsideUnit : AgentKind::kCav;
+    a.kind = f.is_infrastructure ? AgentKind::kRsu : AgentKind::kCav;
     a.pose = f.true_ego_pose.value_or(f.lidar_pose);
     if (f.is_infrastructure) continue;
     a.object_id = static_cast<std::uint32_t>(f.agent_id);

@@ -140,7 +140,7 @@ class TrackReplaySource final : public WorldSource {
       AgentState s;
       s.agent_id = a.id;
       s.kind = a.kind;
-      if (a.kind == AgentKind::kRoadsideUnit) {
+      if (a.kind == AgentKind::kRsu) {
         s.pose = a.rsu_pose;
       } else {
         const auto state = state_of_track(a.track);
@@ -213,7 +213,7 @@ std::string add_agent(const std::vector<ReplayAgentConfig>& configs, std::size_t
   }
   ReplayAgent agent;
   agent.id = c.id;
-  if (c.kind == ReplayAgentKind::kRoadsideUnit) {
+  if (c.kind == AgentKind::kRsu) {
     if (c.take_over_obstacle_id) {
       return at + ".take_over_obstacle_id: only a cav takes over a recorded " + naming.noun + " (" +
              quoted(c.id) + " is an rsu)";
@@ -221,10 +221,11 @@ std::string add_agent(const std::vector<ReplayAgentConfig>& configs, std::size_t
     if (!std::isfinite(c.x_m) || !std::isfinite(c.y_m) || !std::isfinite(c.yaw_rad)) {
       return at + ": rsu " + quoted(c.id) + " has a non-finite x_m, y_m or yaw_rad";
     }
-    agent.kind = AgentKind::kRoadsideUnit;
+    agent.kind = AgentKind::kRsu;
     agent.rsu_pose.x_m = c.x_m;
     agent.rsu_pose.y_m = c.y_m;
     agent.rsu_pose.yaw_rad = wrap_angle(c.yaw_rad);
+    agent.rsu_pose.z_m = c.mast_height_m;
     agents.push_back(std::move(agent));
     return {};
   }

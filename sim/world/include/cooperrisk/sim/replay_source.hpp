@@ -43,28 +43,19 @@ namespace cooperrisk::sim {
 /// pedestrian 1.75, cyclist 1.7, motorcycle 1.5, unknown 1.5 (as a car).
 [[nodiscard]] double replay_box_height_m(msg::ObjectClass c);
 
-/// Kind of a replay agent in the config ("cav" or "rsu"). Its own enum rather than
-/// AgentKind so that this header does not define enum_names for a type it does not own.
-enum class ReplayAgentKind { kCav, kRoadsideUnit };
-constexpr auto enum_names(ReplayAgentKind) {
-  return std::array{std::pair{ReplayAgentKind::kCav, std::string_view("cav")},
-                    std::pair{ReplayAgentKind::kRoadsideUnit, std::string_view("rsu")}};
-}
-
 /// A V2X agent added to a recording.
 struct ReplayAgentConfig {
   std::string id;
-  ReplayAgentKind kind = ReplayAgentKind::kCav;
+  AgentKind kind = AgentKind::kCav;
   /// CAV (required): the recorded obstacle (CommonRoad obstacle id, tracks CSV track_id)
   /// this CAV is. Must be empty for a roadside unit.
   std::optional<std::int64_t> take_over_obstacle_id;
-  /// RSU: position of the mast foot [m] and heading [rad] in the world frame (the pose
-  /// AgentState reports, z = 0). Not used for CAVs (they have the obstacle's pose).
+  /// RSU: position of the mast [m] and heading [rad] in the world frame. Not used for CAVs (they
+  /// have the obstacle's pose).
   double x_m = 0.0;
   double y_m = 0.0;
   double yaw_rad = 0.0;
-  /// RSU: sensor mast height [m]. Not part of AgentState (whose pose is the mast foot);
-  /// the world node reads it from here to mount the RSU's sensor.
+  /// RSU: sensor mast height [m]; AgentState::pose.z_m of the RSU (its sensor mount).
   double mast_height_m = 5.0;
 
   template <class V>

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "cooperrisk/sim/layout.hpp"
+#include "cooperrisk/sim/replay_source.hpp"
 #include "cooperrisk/sim/traffic_sim.hpp"
 #include "cooperrisk/sim/world_source.hpp"
 
@@ -67,6 +68,31 @@ struct GeneratedAgentConfig {
   }
 };
 
+/// Recorded worlds (world: commonroad | tracks_csv | dataset).
+struct ReplayConfig {
+  /// The data: a CommonRoad XML file, a tracks CSV file, or a dataset folder (one split
+  /// of OPV2V / V2X-Real / V2XPnP); relative paths are relative to the scenario file.
+  std::string path;
+  /// tracks_csv: the scene_id to replay (required); dataset: the scenario folder (empty =
+  /// the first one).
+  std::string scene;
+  /// tracks_csv: timestamp_s of t = 0; empty = the scene's first timestamp.
+  std::optional<double> time_origin_s;
+  /// commonroad and tracks_csv: CAVs taking over recorded vehicles, and roadside units.
+  /// (Dataset agents are the dataset's own: folders >= 0 are CAVs, < 0 RSUs.)
+  std::vector<ReplayAgentConfig> agents;
+  Opv2vReplayConfig dataset;
+
+  template <class V>
+  void visit_config(V& v) {
+    v("path", path, "data file or dataset folder, relative to the scenario file");
+    v("scene", scene, "tracks_csv: scene_id (required); dataset: scenario folder (empty = first)");
+    v("time_origin_s", time_origin_s, "tracks_csv: timestamp_s of t = 0; null = first timestamp");
+    v("agents", agents, "commonroad, tracks_csv: CAVs taking over recorded vehicles, RSUs");
+    v("dataset", dataset, "dataset: reading options");
+  }
+};
+
 struct ScenarioConfig {
   std::string name;
   std::string description;
@@ -80,6 +106,7 @@ struct ScenarioConfig {
   LayoutConfig layout;
   TrafficConfig traffic;
   std::vector<GeneratedAgentConfig> agents;
+  ReplayConfig replay;
 
   template <class V>
   void visit_config(V& v) {
@@ -92,6 +119,7 @@ struct ScenarioConfig {
     v("layout", layout, "generated: the junction");
     v("traffic", traffic, "generated: the traffic");
     v("agents", agents, "generated: CAVs and roadside units");
+    v("replay", replay, "commonroad, tracks_csv, dataset: the recording and its agents");
   }
 };
 

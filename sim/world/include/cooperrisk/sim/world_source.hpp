@@ -15,23 +15,22 @@
 #include <vector>
 
 #include "cooperrisk/map/lane_graph.hpp"
+#include "cooperrisk/msg/agent_info.hpp"
 #include "cooperrisk/msg/geometry.hpp"
 #include "cooperrisk/msg/simulation.hpp"
 
 namespace cooperrisk::sim {
 
-enum class AgentKind { kCav, kRoadsideUnit };
-constexpr auto enum_names(AgentKind) {
-  return std::array{std::pair{AgentKind::kCav, std::string_view("cav")},
-                    std::pair{AgentKind::kRoadsideUnit, std::string_view("rsu")}};
-}
+/// A CAV or a roadside unit (the wire enum; config names "cav", "rsu").
+using AgentKind = msg::AgentKind;
 
 /// A V2X agent of the world: a connected vehicle or a roadside unit.
 struct AgentState {
   std::string agent_id;
   AgentKind kind = AgentKind::kCav;
-  /// The agent's (clean, true) pose: a CAV's rear-axle-free body centre on the ground
-  /// (z = 0), a roadside unit's mast foot. Sensors are mounted relative to it.
+  /// The agent's (clean, true) pose: a CAV's body centre on the ground (z = 0; datasets:
+  /// their ego pose), a roadside unit's sensor mount at the top of its mast (z = mast
+  /// height; datasets: its LiDAR pose). Sensors are mounted relative to it.
   msg::Pose3 pose;
   double speed_mps = 0.0;
   /// CAVs: the GroundTruthObject that is this vehicle (same object_id); 0 for RSUs.
