@@ -422,6 +422,22 @@ TEST(V2xLinkTest, BadTimesIdsAndFieldsAreRejected) {
   EXPECT_EQ(link.counters().rejected, 4U);
 }
 
+TEST(V2xLinkTest, LatestStampWithTheLongestLatencyDoesNotOverflow) {
+  constexpr std::int64_t kCap = std::int64_t{1} << 62;
+  LinkConfig c = clean_config();
+  c.bandwidth_bps = 1e-9;  // a payload takes ~6e12 s: the latency is capped at 2^62 ns
+  V2xLink link(c);
+  LinkFrame f = make_frame(0);
+  f.detections.capture_stamp_ns = kCap;
+  EXPECT_EQ(link.submit(f).status, SubmitStatus::kRejected);
+  f.detections.capture_stamp_ns = kCap - 1;
+  const SubmitResult r = link.submit(f);
+  ASSERT_EQ(r.status, SubmitStatus::kScheduled);
+  EXPECT_EQ(r.latency_ns, kCap);
+  EXPECT_EQ(r.delivery_ns, std::numeric_limits<std::int64_t>::max());
+  EXPECT_EQ(link.pop_due(std::numeric_limits<std::int64_t>::max()).size(), 1U);
+}
+
 TEST(LinkConfigTest, ValidateNamesTheKey) {
   EXPECT_EQ(validate(LinkConfig{}), std::nullopt);
   EXPECT_EQ(validate(LinkConfig::perfect()), std::nullopt);

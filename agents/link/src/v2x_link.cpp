@@ -45,8 +45,9 @@ double standard_normal(std::mt19937_64& rng) {
 }
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-// Capture stamps and latencies are capped at 2^62 ns (146 years) so that their sum can
-// never overflow int64; wall-clock stamps stay below it until the year 2116.
+// Capture stamps below 2^62 ns (146 years) are accepted and latencies are capped at
+// 2^62 ns, so their sum never overflows int64; wall-clock stamps stay below it until
+// the year 2116.
 constexpr std::int64_t kMaxStampNs = std::int64_t{1} << 62;
 // Tries of the truncated normal before giving up on a negative draw. The mean is >= 0,
 // so each try succeeds with probability >= 1/2 and the fallback (0) is never reached in
@@ -84,10 +85,10 @@ std::optional<std::string> check_input(const LinkFrame& f) {
   if (auto e = check_pose(f, "info.shared_pose", f.info.shared_pose)) return e;
   if (auto e = check_pose(f, "detections.sensor_pose", f.detections.sensor_pose)) return e;
   const std::int64_t capture = f.detections.capture_stamp_ns;
-  if (capture < 0 || capture > kMaxStampNs) {
+  if (capture < 0 || capture >= kMaxStampNs) {
     std::ostringstream s;
     s << frame_label(f) << ": detections.capture_stamp_ns = " << capture
-      << ", expected in [0, 2^62]; frame rejected";
+      << ", expected in [0, 2^62); frame rejected";
     return s.str();
   }
   if (f.info.agent_id != f.detections.agent_id) {

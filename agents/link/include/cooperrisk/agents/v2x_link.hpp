@@ -107,8 +107,8 @@ class V2xLink {
   /// Takes a frame with clean poses, draws its loss, latency and pose error, and queues
   /// a copy with the noisy poses for delivery at capture_stamp_ns + latency. Rejects
   /// (and counts) a frame whose poses hold NaN or infinity, whose capture stamp is
-  /// negative or would overflow with the latency, whose agent ids differ or that
-  /// msg::validate() refuses; the frame that would have been sent never leaves.
+  /// outside [0, 2^62) ns (so stamp + latency cannot overflow), whose agent ids differ
+  /// or that msg::validate() refuses; the frame that would have been sent never leaves.
   [[nodiscard]] SubmitResult submit(const LinkFrame& frame);
 
   /// Frames with delivery time <= now_ns, removed from the queue, in delivery order
