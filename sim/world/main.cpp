@@ -48,10 +48,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string error;
-  auto source = sim::make_world(scenario, scenario_file, &error);
+  sim::ReplayLoadReport report;
+  auto source = sim::make_world(scenario, scenario_file, &error, &report);
   if (!source) {
     std::cerr << "cooperrisk-world: " << scenario_file << ": " << error << "\n";
     return 2;
+  }
+  if (report.skipped_frames > 0 || report.skipped_files > 0) {
+    std::cerr << "cooperrisk-world: " << scenario_file << ": skipped " << report.skipped_frames
+              << " of " << report.frames << " frames (" << report.skipped_files
+              << " bad agent files; the last good frame is held)\n";
+    for (const std::string& p : report.problems) std::cerr << "  " << p << "\n";
   }
   SystemClock clock;
   auto bus = bus::make_bus(*bus::parse_bus_kind(bus_name), bus::dds_config_for(domain, loopback),

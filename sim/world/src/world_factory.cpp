@@ -14,13 +14,16 @@ std::unique_ptr<WorldSource> failed(std::string* error, std::string message) {
   return nullptr;
 }
 
-std::unique_ptr<WorldSource> from(ReplayResult result, std::string* error) {
+std::unique_ptr<WorldSource> from(ReplayResult result, std::string* error,
+                                  ReplayLoadReport* report) {
+  if (report != nullptr) *report = result.report;
   if (!result.ok()) return failed(error, result.error);
   return std::move(result.source);
 }
 
 std::unique_ptr<WorldSource> make_replay(const ScenarioConfig& config,
-                                         const std::string& scenario_path, std::string* error) {
+                                         const std::string& scenario_path, std::string* error,
+                                         ReplayLoadReport* report) {
   const ReplayConfig& r = config.replay;
   if (r.path.empty()) return failed(error, "replay.path: the recording to replay is missing");
   std::filesystem::path data(r.path);
@@ -33,14 +36,14 @@ std::unique_ptr<WorldSource> make_replay(const ScenarioConfig& config,
       if (!graph.ok())
         return failed(error, "replay.path: " + data.filename().string() + ": " + graph.error);
       return from(make_commonroad_replay(*scenario.value, std::move(*graph.graph), {r.agents}),
-                  error);
+                  error, report);
     }
     case WorldKind::kTracksCsv: {
       auto rows = io::read_tracks_csv_file(data.string());
       if (!rows.ok()) return failed(error, "replay.path: " + rows.error);
       return from(make_tracks_csv_replay(rows.value->rows, std::nullopt,
                                          {r.scene, r.time_origin_s, r.agents}),
-                  error);
+                  error, report);
     }
     case WorldKind::kDataset: {
       auto dataset = io::index_opv2v_dataset(data.string());
@@ -48,7 +51,7 @@ std::unique_ptr<WorldSource> make_replay(const ScenarioConfig& config,
       std::string names;
       for (const io::Opv2vScenario& s : dataset.value->scenarios) {
         if (r.scene.empty() || s.name == r.scene)
-          return from(make_opv2v_replay(s, r.dataset), error);
+          return from(make_opv2v_replay(s, r.dataset), error, report);
         names += (names.empty() ? "" : ", ") + s.name;
       }
       return failed(error, "replay.scene: no scenario \"" + r.scene + "\" in " + data.string() +
@@ -63,9 +66,10 @@ std::unique_ptr<WorldSource> make_replay(const ScenarioConfig& config,
 }  // namespace
 
 std::unique_ptr<WorldSource> make_world(const ScenarioConfig& config,
-                                        const std::string& scenario_path, std::string* error) {
+                                        const std::string& scenario_path, std::string* error,
+                                        ReplayLoadReport* report) {
   if (config.world == WorldKind::kGenerated) return make_generated_world(config, error);
-  return make_replay(config, scenario_path, error);
+  return make_replay(config, scenario_path, error, report);
 }
 
 }  // namespace cooperrisk::sim

@@ -156,9 +156,11 @@ struct ScenarioSuite {
 /// Builds the world the scenario names (generated, or a replay of recorded data).
 /// `scenario_path` is the scenario file's path: data files it names are resolved
 /// relative to its folder. On error returns null and sets `error`.
+/// `report` (optional) receives what a replay read and skipped (bad dataset frames).
 [[nodiscard]] std::unique_ptr<WorldSource> make_world(const ScenarioConfig& config,
                                                       const std::string& scenario_path,
-                                                      std::string* error);
+                                                      std::string* error,
+                                                      ReplayLoadReport* report = nullptr);
 
 /// Seed of a sub-stream (layout, traffic, ...) derived from the scenario seed with
 /// SplitMix64, so neighbouring seeds give unrelated streams.
