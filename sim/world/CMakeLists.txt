@@ -2,6 +2,7 @@
 add_library(cooperrisk_world STATIC
   src/generated_world.cpp
   src/kinematic_bicycle.cpp
+  src/scenario_site.cpp
   src/world_factory.cpp
   src/world_node.cpp)
 add_library(cooperrisk::world ALIAS cooperrisk_world)

@@ -22,7 +22,7 @@ class GeneratedWorld final : public WorldSource {
   struct Agent {
     GeneratedAgentConfig config;
     std::uint32_t object_id = 0;  // CAVs
-    CornerPose corner;            // RSUs
+    msg::Pose3 rsu;               // RSUs: the sensor mount
   };
 
   GeneratedWorld(Layout layout, const ScenarioConfig& config)
@@ -54,21 +54,10 @@ class GeneratedWorld final : public WorldSource {
         if (!id) return fail(error, key + why);
         agent.object_id = *id;
       } else {
-        const CornerPose* found = nullptr;
-        std::string names;
-        for (const CornerPose& c : layout_.corners) {
-          names += (names.empty() ? "" : ", ") + c.name;
-          if (c.name == a.corner) found = &c;
-        }
-        if (found == nullptr) {
-          return fail(error, concat(key, "corner: unknown corner \"", a.corner,
-                                    "\" (this layout has ", names, ")"));
-        }
-        if (!(a.mast_height_m >= 4.0 && a.mast_height_m <= 30.0)) {
-          return fail(error,
-                      concat(key, "mast_height_m: must be in [4, 30] (got ", a.mast_height_m, ")"));
-        }
-        agent.corner = *found;
+        std::string why;
+        const auto pose = rsu_pose(layout_, a, &why);
+        if (!pose) return fail(error, key + why);
+        agent.rsu = *pose;
       }
       agents_.push_back(std::move(agent));
     }
@@ -99,7 +88,7 @@ class GeneratedWorld final : public WorldSource {
           s.speed_mps = p.speed_mps;
         }
       } else {
-        s.pose = {a.corner.x_m, a.corner.y_m, a.config.mast_height_m, 0.0, 0.0, a.corner.yaw_rad};
+        s.pose = a.rsu;
       }
       out.push_back(std::move(s));
     }
@@ -141,6 +130,28 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
+std::uint64_t layout_seed(const ScenarioConfig& config) { return derive_seed(config.seed, kLayoutStream); }
+
+std::optional<msg::Pose3> rsu_pose(const Layout& layout, const GeneratedAgentConfig& agent, std::string* error) {
+  const CornerPose* found = nullptr;
+  std::string names;
+  for (const CornerPose& c : layout.corners) {
+    names += (names.empty() ? "" : ", ") + c.name;
+    if (c.name == agent.corner) found = &c;
+  }
+  if (found == nullptr) {
+    if (error != nullptr) {
+      *error = concat("corner: unknown corner \"", agent.corner, "\" (this layout has ", names, ")");
+    }
+    return std::nullopt;
+  }
+  if (!(agent.mast_height_m >= 4.0 && agent.mast_height_m <= 30.0)) {
+    if (error != nullptr) *error = concat("mast_height_m: must be in [4, 30] (got ", agent.mast_height_m, ")");
+    return std::nullopt;
+  }
+  return msg::Pose3{found->x_m, found->y_m, agent.mast_height_m, 0.0, 0.0, found->yaw_rad};
+}
+
 msg::GroundTruthObject to_ground_truth(const ParticipantState& p) {
   msg::GroundTruthObject o;
   o.object_id = p.id;
@@ -167,7 +178,7 @@ std::unique_ptr<WorldSource> make_generated_world(const ScenarioConfig& config,
     return fail(concat("warmup_s: must be in [0, 3600] (got ", config.warmup_s, ")"));
   }
   if (std::string e = validate(config.traffic); !e.empty()) return fail(e);
-  LayoutResult layout = build_layout(config.layout, derive_seed(config.seed, kLayoutStream));
+  LayoutResult layout = build_layout(config.layout, layout_seed(config));
   if (!layout.ok()) return fail(layout.error);
   auto world = std::make_unique<GeneratedWorld>(std::move(*layout.layout), config);
   std::string why;

@@ -166,6 +166,26 @@ struct ScenarioSuite {
 /// SplitMix64, so neighbouring seeds give unrelated streams.
 [[nodiscard]] std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream);
 
+/// Seed of the generated layout (building heights, parked cars) of a scenario.
+[[nodiscard]] std::uint64_t layout_seed(const ScenarioConfig& config);
+
+/// The sensor mount of a generated RSU: its corner of `layout`, z = its mast height.
+/// Errors name the key ("corner: unknown corner ...", "mast_height_m: ...").
+[[nodiscard]] std::optional<msg::Pose3> rsu_pose(const Layout& layout, const GeneratedAgentConfig& agent,
+                                                 std::string* error);
+
+/// What an agent process needs to know of its scenario without running its traffic:
+/// the static occluders, and every agent's kind and, for RSUs, their sensor mount.
+struct ScenarioSite {
+  std::vector<map::Occluder> occluders;
+  /// Every agent in scenario order; pose only for RSUs (CAVs move: see the ground truth).
+  std::vector<AgentState> agents;
+};
+
+/// The site of a generated, CommonRoad or tracks CSV scenario (datasets: an error, their
+/// agents replay recorded point clouds).
+[[nodiscard]] std::optional<ScenarioSite> scenario_site(const ScenarioConfig& config, std::string* error);
+
 /// A GroundTruthObject for a participant (z = half its height: boxes stand on z = 0).
 [[nodiscard]] msg::GroundTruthObject to_ground_truth(const ParticipantState& p);
 
