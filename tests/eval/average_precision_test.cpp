@@ -1,3 +1,5 @@
+#include "cooperrisk/eval/average_precision.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 #include <vector>
 
 #include "cooperrisk/core/config.hpp"
-#include "cooperrisk/eval/average_precision.hpp"
 
 namespace cooperrisk::eval {
 namespace {
@@ -138,8 +139,7 @@ TEST(AveragePrecisionTest, IgnoredBoxesDropDetectionsWithoutCountingThem) {
   ApFrame f;
   f.ground_truth = {car(0.0, 0.0)};
   f.ignored = {car(20.0, 0.0)};
-  f.detections = {det(car(20.0, 0.0), 0.95F), det(car(0.0, 0.0), 0.9F),
-                  det(car(40.0, 0.0), 0.8F)};
+  f.detections = {det(car(20.0, 0.0), 0.95F), det(car(0.0, 0.0), 0.9F), det(car(40.0, 0.0), 0.8F)};
   const ApResult r = average_precision(std::vector<ApFrame>{f});
   EXPECT_EQ(r.ignored_detections, 1U);
   EXPECT_EQ(r.true_positives, 1U);

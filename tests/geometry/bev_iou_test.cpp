@@ -1,3 +1,5 @@
+#include "cooperrisk/geometry/bev_iou.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -5,8 +7,6 @@
 #include <limits>
 #include <numbers>
 #include <random>
-
-#include "cooperrisk/geometry/bev_iou.hpp"
 
 namespace cooperrisk::geometry {
 namespace {
@@ -42,8 +42,8 @@ TEST(BevIouTest, HalfShiftedGivesOneThird) {
 
 TEST(BevIouTest, CrossedRectanglesGiveOneThird) {
   // 4 x 2 and the same turned by 90 deg: the 2 x 2 middle over 8 + 8 - 4.
-  EXPECT_NEAR(bev_iou(box(0.0, 0.0, 4.0, 2.0, 0.0), box(0.0, 0.0, 4.0, 2.0, kPi / 2.0)),
-              1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(bev_iou(box(0.0, 0.0, 4.0, 2.0, 0.0), box(0.0, 0.0, 4.0, 2.0, kPi / 2.0)), 1.0 / 3.0,
+              1e-12);
 }
 
 TEST(BevIouTest, SquareTurned45DegreesInASquare) {
@@ -135,10 +135,10 @@ TEST(BevIouTest, MatchesMonteCarloOnRandomBoxes) {
     const double exact = bev_iou(a, b);
     const double mc = monte_carlo_iou(a, b, 200000, rng);
     overlapping += exact > 0.05 ? 1 : 0;
-    EXPECT_NEAR(exact, mc, 0.01) << "a = (" << a.x_m << ", " << a.y_m << ", " << a.length_m
-                                 << " x " << a.width_m << ", yaw " << a.yaw_rad << "), b = ("
-                                 << b.x_m << ", " << b.y_m << ", " << b.length_m << " x "
-                                 << b.width_m << ", yaw " << b.yaw_rad << ")";
+    EXPECT_NEAR(exact, mc, 0.01) << "a = (" << a.x_m << ", " << a.y_m << ", " << a.length_m << " x "
+                                 << a.width_m << ", yaw " << a.yaw_rad << "), b = (" << b.x_m
+                                 << ", " << b.y_m << ", " << b.length_m << " x " << b.width_m
+                                 << ", yaw " << b.yaw_rad << ")";
     EXPECT_NEAR(exact, bev_iou(b, a), 1e-12);
   }
   EXPECT_GE(overlapping, 18);  // the oracle was exercised on real overlaps

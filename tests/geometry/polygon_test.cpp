@@ -1,9 +1,9 @@
+#include "cooperrisk/geometry/polygon.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
-
-#include "cooperrisk/geometry/polygon.hpp"
 
 namespace cooperrisk::geometry {
 namespace {
@@ -53,6 +53,22 @@ TEST(PolygonTest, ClipDisjointAndDegenerate) {
   // Sharing only an edge: zero area.
   const Polygon touching{{1.0, 0.0}, {2.0, 0.0}, {2.0, 1.0}, {1.0, 1.0}};
   EXPECT_DOUBLE_EQ(polygon_area(clip_convex(touching, square)), 0.0);
+}
+
+TEST(PolygonTest, ContainmentAndBoundaryDistance) {
+  // Non-convex L: a 2 x 2 square without its top-right quarter, clockwise.
+  const Polygon l{{0.0, 0.0}, {0.0, 2.0}, {1.0, 2.0}, {1.0, 1.0}, {2.0, 1.0}, {2.0, 0.0}};
+  EXPECT_TRUE(contains(l, {0.5, 0.5}));
+  EXPECT_TRUE(contains(l, {0.5, 1.5}));
+  EXPECT_FALSE(contains(l, {1.5, 1.5}));  // the missing quarter
+  EXPECT_FALSE(contains(l, {-0.1, 0.5}));
+  EXPECT_FALSE(contains({}, {0.0, 0.0}));
+  EXPECT_NEAR(distance_to_boundary(l, {0.5, 0.5}), 0.5, 1e-12);
+  EXPECT_NEAR(distance_to_boundary(l, {1.5, 1.5}), 0.5, 1e-12);  // to the inner edges
+  EXPECT_NEAR(distance_to_boundary(l, {3.0, 4.0}), std::hypot(2.0, 2.0), 1e-12);  // to (1, 2)
+  EXPECT_NEAR(distance_to_boundary(l, {1.0, 0.0}), 0.0, 1e-12);
+  EXPECT_TRUE(std::isinf(distance_to_boundary({}, {0.0, 0.0})));
+  EXPECT_NEAR(distance_to_boundary({{1.0, 1.0}}, {4.0, 5.0}), 5.0, 1e-12);
 }
 
 TEST(PolygonTest, BoxCornersCounterClockwiseFromFrontRight) {

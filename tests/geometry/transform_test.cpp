@@ -1,10 +1,10 @@
+#include "cooperrisk/geometry/transform.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include "cooperrisk/geometry/transform.hpp"
 
 namespace cooperrisk::geometry {
 namespace {
@@ -54,7 +54,8 @@ TEST(TransformTest, RoundTripOnRandomTiltedFrames) {
   std::uniform_real_distribution<double> tilt(-40.0 * kDeg, 40.0 * kDeg);
   std::uniform_real_distribution<double> yaw(-std::numbers::pi, std::numbers::pi);
   for (int i = 0; i < 200; ++i) {
-    const Transform3 t = to_transform({pos(rng), pos(rng), pos(rng), tilt(rng), tilt(rng), yaw(rng)});
+    const Transform3 t =
+        to_transform({pos(rng), pos(rng), pos(rng), tilt(rng), tilt(rng), yaw(rng)});
     const msg::Box3 world{pos(rng), pos(rng), pos(rng), 4.0, 2.0, 1.5, yaw(rng)};
     const msg::Box3 back = box_to_parent(box_to_child(world, t), t);
     EXPECT_NEAR(back.x_m, world.x_m, 1e-9);

@@ -1,7 +1,9 @@
 #include "cooperrisk/geometry/polygon.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 namespace cooperrisk::geometry {
 namespace {
@@ -53,6 +55,35 @@ Polygon clip_convex(const Polygon& subject, const Polygon& clip) {
   }
   if (current.size() < 3) current.clear();
   return current;
+}
+
+bool contains(const Polygon& polygon, const Vec2& p) {
+  bool inside = false;
+  const std::size_t n = polygon.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2& a = polygon[i];
+    const Vec2& b = polygon[j];
+    // Edge a-b straddles the horizontal line through p, crossing it right of p.
+    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
+double distance_to_boundary(const Polygon& polygon, const Vec2& p) {
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t n = polygon.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = polygon[i];
+    const Vec2& b = polygon[(i + 1) % n];
+    const Vec2 ab = b - a;
+    const Vec2 ap = p - a;
+    const double len2 = ab.x * ab.x + ab.y * ab.y;
+    const double t = len2 > 0.0 ? std::clamp((ap.x * ab.x + ap.y * ab.y) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(ap.x - t * ab.x, ap.y - t * ab.y));
+  }
+  return best;
 }
 
 std::array<Vec2, 4> box_corners(const msg::Box3& box) {

@@ -77,8 +77,7 @@ msg::Box3 box_to_child(const msg::Box3& box_in_parent, const Transform3& parent_
 
 msg::Box3 box_to_parent(const msg::Box3& box_in_child, const Transform3& parent_from_child) {
   msg::Box3 out = box_in_child;
-  const Vec3 c =
-      parent_from_child.apply({box_in_child.x_m, box_in_child.y_m, box_in_child.z_m});
+  const Vec3 c = parent_from_child.apply({box_in_child.x_m, box_in_child.y_m, box_in_child.z_m});
   out.x_m = c.x;
   out.y_m = c.y;
   out.z_m = c.z;

@@ -6,7 +6,8 @@
 //
 // Frame: both boxes in the same frame (any: world, ego, sensor); metres, radians.
 // Threading: pure functions, safe from any thread. Cost: a bounding-circle reject,
-// then one convex clip of a quadrilateral by a quadrilateral (~100 ns).
+// then one convex clip of a quadrilateral by a quadrilateral (~0.3 us with
+// overlap, BM_BevIou in tests/bench/perception_bench.cpp).
 
 #include "cooperrisk/msg/geometry.hpp"
 

@@ -41,6 +41,14 @@ using Polygon = std::vector<Vec2>;
 /// than 3 vertices.
 [[nodiscard]] Polygon clip_convex(const Polygon& subject, const Polygon& clip);
 
+/// True when `p` is inside `polygon` (crossing-number test; any orientation, may be
+/// non-convex). Points exactly on an edge may go either way.
+[[nodiscard]] bool contains(const Polygon& polygon, const Vec2& p);
+
+/// Distance [m] from `p` to the nearest edge of `polygon` (the boundary, so 0 on an
+/// edge, > 0 inside too). Infinity for an empty polygon; one vertex is a point.
+[[nodiscard]] double distance_to_boundary(const Polygon& polygon, const Vec2& p);
+
 /// The BEV footprint of an upright box: its 4 corners, CCW, starting at the front-right
 /// corner (front = +length/2 along the heading, right = -width/2).
 [[nodiscard]] std::array<Vec2, 4> box_corners(const msg::Box3& box);
