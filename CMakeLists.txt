@@ -33,6 +33,7 @@ target_compile_options(cooperrisk_warnings INTERFACE
 add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(sim)
+add_subdirectory(agents)
 add_subdirectory(eval)
 add_subdirectory(tools)
 
