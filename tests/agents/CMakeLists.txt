@@ -1,0 +1,7 @@
+include(${CMAKE_CURRENT_SOURCE_DIR}/perception.cmake)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/link.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/link.cmake)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/node.cmake)
+endif()

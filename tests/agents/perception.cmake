@@ -1,0 +1,29 @@
+# LiDAR detector (agents/perception). Included from tests/agents/CMakeLists.txt.
+cooperrisk_add_gtest(agents_box_fit_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/box_fit_test.cpp
+                     LIBRARIES cooperrisk_perception LABELS unit)
+cooperrisk_add_gtest(agents_lidar_detector_test
+                     SOURCES ${CMAKE_CURRENT_LIST_DIR}/lidar_detector_test.cpp
+                     LIBRARIES cooperrisk_perception_adapters cooperrisk_lidar cooperrisk_world
+                               cooperrisk_io_opv2v cooperrisk_core
+                     LABELS unit)
+# The AP measurement (< 20 s): every shipped generated scenario, every agent, 3 ticks.
+cooperrisk_add_gtest(agents_perception_ap_test
+                     SOURCES ${CMAKE_CURRENT_LIST_DIR}/perception_ap_test.cpp
+                     LIBRARIES cooperrisk_perception_adapters cooperrisk_metrics cooperrisk_lidar
+                               cooperrisk_world cooperrisk_core
+                     LABELS unit)
+target_compile_definitions(agents_perception_ap_test PRIVATE
+  COOPERRISK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+
+if(COOPERRISK_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(cooperrisk_perception_bench ${PROJECT_SOURCE_DIR}/tests/bench/perception_bench.cpp)
+  target_link_libraries(cooperrisk_perception_bench PRIVATE cooperrisk_perception_adapters
+                        cooperrisk_lidar cooperrisk_world cooperrisk_core benchmark::benchmark
+                        cooperrisk_warnings)
+  target_compile_definitions(cooperrisk_perception_bench PRIVATE
+    COOPERRISK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+  # Smoke run in the suite (the numbers come from running it by hand; agents/perception/README.md).
+  add_test(NAME bench_perception_smoke COMMAND cooperrisk_perception_bench --benchmark_min_time=0.01)
+  set_tests_properties(bench_perception_smoke PROPERTIES LABELS unit)
+endif()
