@@ -53,7 +53,11 @@ add_test(NAME system_config_cli
 add_test(NAME system_world_lockstep
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_world_lockstep.py
          $<TARGET_FILE:cooperrisk-world> $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy/scenarios)
+add_test(NAME system_agents_lockstep
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_agents.py
+         $<TARGET_FILE:cooperrisk-world> $<TARGET_FILE:cooperrisk-agent> ${PROJECT_SOURCE_DIR}/deploy)
 set_tests_properties(system_demo system_bench_bus_every_vendor_pair system_config_cli system_world_lockstep
+                     system_agents_lockstep
                      PROPERTIES LABELS system TIMEOUT 600)
 
 if(COOPERRISK_BUILD_BENCHMARKS)

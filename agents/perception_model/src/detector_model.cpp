@@ -127,7 +127,7 @@ double size_rel_stddev(const BoxNoiseConfig& c, std::uint32_t points, bool occlu
   return occluded ? sigma * c.occluded_factor : sigma;
 }
 
-double mean_score(const ScoreConfig& c, std::uint32_t points) {
+double mean_score(const ModelScoreConfig& c, std::uint32_t points) {
   const double n = static_cast<double>(std::max<std::uint32_t>(points, 1));
   return c.min +
          (c.max - c.min) * logistic(c.slope_per_log_points * std::log(n / c.points_at_half));
@@ -219,7 +219,7 @@ void DetectorErrorModel::detect(std::span<const VisibleObject> truth, ModelDetec
       d.object_class = confused_class(o.object_class, u_pick);
       if (d.object_class != o.object_class) ++counters_.class_confusions;
     }
-    const ScoreConfig& sc = config_.score;
+    const ModelScoreConfig& sc = config_.score;
     d.score =
         static_cast<float>(std::clamp(mean_score(sc, n) + sc.noise_stddev * n_score, 0.0, 1.0));
 

@@ -56,7 +56,7 @@ std::optional<std::string> check_box(const BoxNoiseConfig& b) {
   return std::nullopt;
 }
 
-std::optional<std::string> check_score(const ScoreConfig& s) {
+std::optional<std::string> check_score(const ModelScoreConfig& s) {
   if (!finite_above(s.points_at_half, 0.0)) {
     return problem("score.points_at_half", s.points_at_half, "finite and > 0");
   }

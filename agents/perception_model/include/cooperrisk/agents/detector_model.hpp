@@ -82,8 +82,8 @@ struct DetectorModelCounters {
 [[nodiscard]] double size_rel_stddev(const BoxNoiseConfig& config, std::uint32_t points,
                                      bool occluded);
 
-/// Score before its noise and clamping (ScoreConfig).
-[[nodiscard]] double mean_score(const ScoreConfig& config, std::uint32_t points);
+/// Score before its noise and clamping (ModelScoreConfig).
+[[nodiscard]] double mean_score(const ModelScoreConfig& config, std::uint32_t points);
 
 /// The similar class a confusion turns `c` into, given a uniform `u` in [0, 1):
 /// car -> truck; truck -> car or bus; bus -> truck; pedestrian -> cyclist; cyclist ->

@@ -92,7 +92,7 @@ struct BoxNoiseConfig {
 /// Confidence score of a true detection, rising with the points on target:
 ///   score = clamp(min + (max - min) * logistic(slope * ln(n / points_at_half)) + N(0,
 ///   noise_stddev), 0, 1)
-struct ScoreConfig {
+struct ModelScoreConfig {
   double points_at_half = 15.0;       ///< > 0
   double slope_per_log_points = 1.5;  ///< >= 0
   double min = 0.2;                   ///< in [0, 1]
@@ -172,7 +172,7 @@ struct DetectorModelConfig {
   /// Probability that a detection gets a similar but wrong class, in [0, 1]:
   /// car <-> truck <-> bus, pedestrian <-> cyclist <-> motorcycle (README).
   double class_confusion_probability = 0.02;
-  ScoreConfig score;
+  ModelScoreConfig score;
   FalsePositiveConfig false_positives;
   /// Seed of the model's two random streams; give every agent its own.
   std::uint64_t seed = 1;

@@ -1,0 +1,115 @@
+#pragma once
+// The agent node: one CAV or roadside unit. On every ground-truth tick of the world it
+// scans its simulated LiDAR (sim/lidar) over the scene, detects objects (the PCL
+// detector or the detector error model), and shares AgentInfo + DetectionFrame through
+// its V2X link (latency, loss, pose noise). A CAV also publishes its own clean frame on
+// v2x/ego_detections: the fusion server uses it for the CAV's own (ego) view, which
+// has no link effects. Every tick it publishes a Status with its stage latencies and
+// counters and, for lock-step, the tick it processed.
+//
+// Time: the node runs on the world's sim time (v2x/clock / ground-truth stamps); frames
+// leave the link at capture + latency on that clock, so 300 ms arrive 3 ticks late.
+// Threading: one thread spins the bus; callbacks do all the work.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+
+#include "cooperrisk/agents/detector_model.hpp"
+#include "cooperrisk/agents/lidar_detector.hpp"
+#include "cooperrisk/agents/v2x_link.hpp"
+#include "cooperrisk/bus/bus.hpp"
+#include "cooperrisk/sim/lidar.hpp"
+#include "cooperrisk/sim/scenario.hpp"
+
+namespace cooperrisk::agents {
+
+enum class DetectorKind { kPcl, kModel };
+constexpr auto enum_names(DetectorKind) {
+  return std::array{std::pair{DetectorKind::kPcl, std::string_view("pcl")},
+                    std::pair{DetectorKind::kModel, std::string_view("model")}};
+}
+
+struct AgentNodeConfig {
+  /// This agent's id in the scenario (e.g. cav1, rsu2).
+  std::string agent_id;
+  /// The scenario file the world runs (the node reads its occluders and agent mounts).
+  std::string scenario;
+  DetectorKind detector = DetectorKind::kPcl;
+  /// The LiDAR; empty = the preset of the agent's kind (CAV 64 x 1024 at 1.9 m, RSU on
+  /// its mast, pitched down). An RSU's mount height is always its mast height.
+  std::optional<sim::LidarConfig> lidar;
+  LidarDetectorConfig pcl;
+  DetectorModelConfig model;
+  /// The V2X link of this agent's shared stream.
+  LinkConfig link;
+  /// The detector error model counts an object as occluded below this many points.
+  std::uint32_t occluded_below_points = 20;
+
+  template <class V>
+  void visit_config(V& v) {
+    v.required("agent_id", agent_id, "agent id in the scenario (cav1, rsu1, ...)");
+    v.required("scenario", scenario, "scenario file the world runs");
+    v("detector", detector, "pcl (LiDAR point clustering) or model (detector error model)");
+    v("lidar", lidar, "LiDAR settings; null = the preset of the agent's kind");
+    v("pcl", pcl, "PCL detector settings");
+    v("model", model, "detector error model settings");
+    v("link", link, "V2X link of the shared stream (latency, loss, pose noise)");
+    v("occluded_below_points", occluded_below_points, "model: fewer points than this = occluded");
+  }
+};
+
+struct AgentCounters {
+  std::uint64_t ticks = 0;
+  std::uint64_t frames_shared = 0;        ///< left the link (published on v2x/detections)
+  std::uint64_t detections = 0;           ///< in all captured frames
+  std::uint64_t rejected_inputs = 0;      ///< bad ground truth or point clouds (see Status)
+  std::uint64_t not_in_ground_truth = 0;  ///< ticks in which this CAV was missing
+};
+
+class AgentNode {
+ public:
+  /// Throws std::invalid_argument with a message naming the key for a bad config or an
+  /// agent id the scenario does not have.
+  AgentNode(bus::Bus& bus, const AgentNodeConfig& config, const sim::ScenarioConfig& scenario);
+
+  [[nodiscard]] const AgentCounters& counters() const { return counters_; }
+  [[nodiscard]] const LinkCounters& link_counters() const { return link_.counters(); }
+  [[nodiscard]] msg::AgentKind kind() const { return kind_; }
+  /// The last tick processed, if any.
+  [[nodiscard]] std::optional<std::uint64_t> last_tick() const { return last_tick_; }
+
+ private:
+  void on_ground_truth(const msg::GroundTruth& truth);
+  std::vector<msg::Detection> detect(const sim::LidarScene& scene, const sim::LidarScan& scan,
+                                     const sim::Rigid3& world_from_sensor, std::string* error);
+  void publish_status(std::int64_t stamp_ns, std::uint64_t tick, double detect_s,
+                      const std::string& detail);
+
+  bus::Bus& bus_;
+  AgentNodeConfig config_;
+  msg::AgentKind kind_ = msg::AgentKind::kCav;
+  msg::Pose3 rsu_mount_;  // RSUs: sensor mount in the world
+  std::vector<map::Occluder> occluders_;
+  sim::LidarConfig lidar_config_;
+  sim::LidarSimulator lidar_;
+  std::optional<LidarDetector> pcl_;
+  std::optional<DetectorErrorModel> model_;
+  V2xLink link_;
+  std::mt19937_64 lidar_rng_;
+  sim::LidarScan scan_;                              // reused between ticks
+  std::vector<msg::ObjectClass> participant_class_;  // of the scene's participants
+  std::uint32_t sequence_ = 0;
+  std::optional<std::uint64_t> last_tick_;
+  AgentCounters counters_;
+  bus::Publisher<msg::AgentInfo> info_pub_;
+  bus::Publisher<msg::DetectionFrame> detections_pub_;
+  bus::Publisher<msg::DetectionFrame> ego_pub_;
+  bus::Publisher<msg::Status> status_pub_;
+  bus::Subscription<msg::GroundTruth> truth_sub_;
+};
+
+}  // namespace cooperrisk::agents

@@ -1,0 +1,5 @@
+# Roadside unit 1: its LiDAR on a 5 m mast (the scenario's mast height), pitched down.
+agent_id: rsu1
+scenario: ../../scenarios/crossroad_signal.yaml
+detector: pcl
+link: {latency_fixed_s: 0.1, position_noise_m: 0.2, heading_noise_deg: 0.2}
