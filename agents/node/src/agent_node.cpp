@@ -113,7 +113,9 @@ std::vector<msg::Detection> AgentNode::detect(const sim::LidarScene& scene,
     const msg::Box3 box = geometry::box_to_child(world_box, world_from_sensor_t);
     if (std::hypot(box.x_m, box.y_m) > lidar_config_.max_range_m) continue;
     const std::uint32_t points = scan.participant_points[i];
-    visible.push_back({participant_class_[i], box, points, points < config_.occluded_below_points});
+    // Sparse views already lower the model's detection odds through the point count; the
+    // occlusion flag (partly hidden) is not computed, so it stays false.
+    visible.push_back({participant_class_[i], box, points, false});
   }
   ModelDetections out;
   model_->detect(visible, out, error);
@@ -193,7 +195,11 @@ void AgentNode::on_ground_truth(const msg::GroundTruth& truth) {
   frame.detections.sensor_pose = sensor_pose_in_world(carrier, mount);
   frame.detections.detections = std::move(detections);
   if (kind_ == msg::AgentKind::kCav) ego_pub_.publish(frame.detections);  // the ego's own view
-  (void)link_.submit(frame);  // counted in the link's counters (a rejection too)
+  const SubmitResult submitted = link_.submit(frame);
+  if (submitted.status == SubmitStatus::kRejected) {
+    ++counters_.rejected_inputs;
+    if (error.empty()) error = "link: " + submitted.error;
+  }
   for (LinkFrame& due : link_.pop_due(t)) {
     due.detections.publish_stamp_ns = t;
     info_pub_.publish(due.info);

@@ -46,8 +46,6 @@ struct AgentNodeConfig {
   DetectorModelConfig model;
   /// The V2X link of this agent's shared stream.
   LinkConfig link;
-  /// The detector error model counts an object as occluded below this many points.
-  std::uint32_t occluded_below_points = 20;
 
   template <class V>
   void visit_config(V& v) {
@@ -58,7 +56,6 @@ struct AgentNodeConfig {
     v("pcl", pcl, "PCL detector settings");
     v("model", model, "detector error model settings");
     v("link", link, "V2X link of the shared stream (latency, loss, pose noise)");
-    v("occluded_below_points", occluded_below_points, "model: fewer points than this = occluded");
   }
 };
 
