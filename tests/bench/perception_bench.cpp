@@ -146,6 +146,7 @@ void BM_StageStaticMap(benchmark::State& state) {
     benchmark::DoNotOptimize(remove_static_points(obstacles, in.regions, 0.3));
   }
   state.counters["input"] = static_cast<double>(g.obstacles.size());
+  state.counters["regions"] = static_cast<double>(in.regions.size());
 }
 BENCHMARK(BM_StageStaticMap)->Unit(benchmark::kMillisecond);
 

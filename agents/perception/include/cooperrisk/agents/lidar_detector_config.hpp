@@ -138,7 +138,8 @@ struct ClassifierConfig {
     v("car_max_length_m", car_max_length_m, "car up to this length [m]");
     v("car_max_width_m", car_max_width_m, "car up to this width [m]");
     v("width_axis_margin_m", width_axis_margin_m,
-      "an observed side no longer than the typical width + this is the width [m]");
+      "neither side longer than the typical width + this: the length runs along the line "
+      "of sight [m]");
     v("car", car, "typical car footprint");
     v("truck", truck, "typical truck footprint");
     v("bus", bus, "typical bus footprint");
