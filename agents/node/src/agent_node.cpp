@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "cooperrisk/agents/point_cloud_adapters.hpp"
+#include "cooperrisk/geometry/polygon.hpp"
 #include "cooperrisk/geometry/transform.hpp"
 #include "cooperrisk/sim/world_node.hpp"
 
@@ -92,11 +93,24 @@ AgentNode::AgentNode(bus::Bus& bus, const AgentNodeConfig& config,
 }
 
 std::vector<msg::Detection> AgentNode::detect(const sim::LidarScene& scene,
-                                              const sim::LidarScan& scan,
+                                              const sim::LidarScan& scan, const msg::Pose3& carrier,
                                               const sim::Rigid3& world_from_sensor,
                                               std::string* error) {
   if (pcl_) {
-    DetectionResult r = pcl_->detect(to_point_cloud(scan), mount_pose(lidar_config_.mount));
+    // The map's static occluders (buildings, parked cars, islands) in the carrier frame:
+    // the detector drops the points on them (they are not road users).
+    const double c = std::cos(carrier.yaw_rad), sn = std::sin(carrier.yaw_rad);
+    std::vector<geometry::Polygon> regions;
+    regions.reserve(occluders_.size());
+    for (const map::Occluder& o : occluders_) {
+      geometry::Polygon& poly = regions.emplace_back();
+      for (const map::Point2& p : o.polygon) {
+        const double dx = p.x_m - carrier.x_m, dy = p.y_m - carrier.y_m;
+        poly.push_back({c * dx + sn * dy, -sn * dx + c * dy});
+      }
+    }
+    DetectionResult r =
+        pcl_->detect(to_point_cloud(scan), mount_pose(lidar_config_.mount), regions);
     if (!r.ok()) *error = r.error;
     return std::move(r.detections);
   }
@@ -179,7 +193,7 @@ void AgentNode::on_ground_truth(const msg::GroundTruth& truth) {
   const sim::Rigid3 world_from_sensor = sim::sensor_in_world(carrier_sim, lidar_config_.mount);
   lidar_.scan(scene, world_from_sensor, lidar_rng_, scan_);
   std::string error;
-  std::vector<msg::Detection> detections = detect(scene, scan_, world_from_sensor, &error);
+  std::vector<msg::Detection> detections = detect(scene, scan_, carrier, world_from_sensor, &error);
   const double detect_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (!error.empty()) ++counters_.rejected_inputs;

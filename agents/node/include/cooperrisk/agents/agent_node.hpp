@@ -82,6 +82,7 @@ class AgentNode {
  private:
   void on_ground_truth(const msg::GroundTruth& truth);
   std::vector<msg::Detection> detect(const sim::LidarScene& scene, const sim::LidarScan& scan,
+                                     const msg::Pose3& carrier,
                                      const sim::Rigid3& world_from_sensor, std::string* error);
   void publish_status(std::int64_t stamp_ns, std::uint64_t tick, double detect_s,
                       const std::string& detail);
