@@ -5,4 +5,4 @@ add_library(cooperrisk_detector_model STATIC
 add_library(cooperrisk::detector_model ALIAS cooperrisk_detector_model)
 target_include_directories(cooperrisk_detector_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # msg for the Detection and Box3 structs (header-only use).
-target_link_libraries(cooperrisk_detector_model PUBLIC cooperrisk_msg PRIVATE cooperrisk_warnings)
+target_link_libraries(cooperrisk_detector_model PUBLIC cooperrisk_msg PRIVATE cooperrisk_random cooperrisk_warnings)

@@ -11,3 +11,7 @@ target_include_directories(cooperrisk_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(cooperrisk_core
   PUBLIC spdlog::spdlog
   PRIVATE yaml-cpp cooperrisk_warnings)
+
+# Header-only portable random primitives, for pure libraries (no other dependency).
+add_library(cooperrisk_random INTERFACE)
+target_include_directories(cooperrisk_random INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -8,41 +8,18 @@
 #include <stdexcept>
 #include <utility>
 
+#include "cooperrisk/core/random.hpp"
 #include "cooperrisk/msg/messages.hpp"
 #include "cooperrisk/msg/validate.hpp"
 
 namespace cooperrisk::agents {
 namespace {
 
-// The random primitives, written out rather than taken from <random>'s distributions
-// so that the engine outputs per draw are fixed and documented (v2x_link.hpp) and a
-// seed reproduces a run with any standard library.
-
-// splitmix64 (Steele, Lea, Flood 2014): decorrelates the seeds of the three streams.
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31U);
-}
-
-std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
-  return splitmix64(seed ^ splitmix64(stream + 1));
-}
-
-// Uniform in the open interval (0, 1) from one engine output (53 bits): never 0, so its
-// logarithm is finite, and never 1, so `u < p` always holds for p = 1.
-double uniform_open(std::mt19937_64& rng) {
-  constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
-  return (static_cast<double>(rng() >> 11U) + 0.5) * kScale;
-}
-
-// Standard normal from two engine outputs (Box-Muller, cosine branch).
-double standard_normal(std::mt19937_64& rng) {
-  const double u1 = uniform_open(rng);
-  const double u2 = uniform_open(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
+// The random primitives (cooperrisk/core/random.hpp): fixed engine outputs per draw,
+// documented in v2x_link.hpp, reproducible with any standard library.
+using random::standard_normal;
+using random::stream_seed;
+using random::uniform_open;
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 // Capture stamps below 2^62 ns (146 years) are accepted and latencies are capped at

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "cooperrisk/core/random.hpp"
+
 namespace cooperrisk::agents {
 namespace {
 
@@ -16,35 +18,12 @@ constexpr double kDegToRad = kPi / 180.0;
 // Bounds the Poisson loop; with rate_per_frame <= 100 a frame never gets near it.
 constexpr int kMaxFalsePositives = 1000;
 
-// The random primitives, written out rather than taken from <random>'s distributions
-// so that the engine outputs per draw are fixed and documented (detector_model.hpp)
-// and a seed reproduces a run with any standard library.
+// The random primitives (cooperrisk/core/random.hpp): fixed engine outputs per draw,
+// documented in detector_model.hpp, reproducible with any standard library.
 
-// splitmix64 (Steele, Lea, Flood 2014): decorrelates the seeds of the two streams.
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31U);
-}
-
-std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
-  return splitmix64(seed ^ splitmix64(stream + 1));
-}
-
-// Uniform in the open interval (0, 1) from one engine output (53 bits): `u < p` never
-// holds for p = 0 and always holds for p = 1.
-double uniform_open(std::mt19937_64& rng) {
-  constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
-  return (static_cast<double>(rng() >> 11U) + 0.5) * kScale;
-}
-
-// Standard normal from two engine outputs (Box-Muller, cosine branch).
-double standard_normal(std::mt19937_64& rng) {
-  const double u1 = uniform_open(rng);
-  const double u2 = uniform_open(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-}
+using random::standard_normal;
+using random::stream_seed;
+using random::uniform_open;
 
 double logistic(double z) { return 1.0 / (1.0 + std::exp(-z)); }
 

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "cooperrisk/core/random.hpp"
 #include "cooperrisk/sim/scenario.hpp"
 
 namespace cooperrisk::sim {
@@ -124,15 +125,15 @@ class GeneratedWorld final : public WorldSource {
 }  // namespace
 
 std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  return random::splitmix64(seed + 0x9E3779B97F4A7C15ull * stream);
 }
 
-std::uint64_t layout_seed(const ScenarioConfig& config) { return derive_seed(config.seed, kLayoutStream); }
+std::uint64_t layout_seed(const ScenarioConfig& config) {
+  return derive_seed(config.seed, kLayoutStream);
+}
 
-std::optional<msg::Pose3> rsu_pose(const Layout& layout, const GeneratedAgentConfig& agent, std::string* error) {
+std::optional<msg::Pose3> rsu_pose(const Layout& layout, const GeneratedAgentConfig& agent,
+                                   std::string* error) {
   const CornerPose* found = nullptr;
   std::string names;
   for (const CornerPose& c : layout.corners) {
@@ -141,12 +142,14 @@ std::optional<msg::Pose3> rsu_pose(const Layout& layout, const GeneratedAgentCon
   }
   if (found == nullptr) {
     if (error != nullptr) {
-      *error = concat("corner: unknown corner \"", agent.corner, "\" (this layout has ", names, ")");
+      *error =
+          concat("corner: unknown corner \"", agent.corner, "\" (this layout has ", names, ")");
     }
     return std::nullopt;
   }
   if (!(agent.mast_height_m >= 4.0 && agent.mast_height_m <= 30.0)) {
-    if (error != nullptr) *error = concat("mast_height_m: must be in [4, 30] (got ", agent.mast_height_m, ")");
+    if (error != nullptr)
+      *error = concat("mast_height_m: must be in [4, 30] (got ", agent.mast_height_m, ")");
     return std::nullopt;
   }
   return msg::Pose3{found->x_m, found->y_m, agent.mast_height_m, 0.0, 0.0, found->yaw_rad};
