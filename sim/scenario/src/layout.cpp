@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "cooperrisk/sim/detail/text.hpp"
 #include "geometry.hpp"
 
 namespace cooperrisk::sim {
@@ -31,12 +32,7 @@ constexpr double kParkedCarLengthM = 4.6;
 constexpr double kParkedCarWidthM = 1.9;
 constexpr double kParkedCarHeightM = 1.5;
 
-template <typename... Parts>
-std::string concat(const Parts&... parts) {
-  std::ostringstream os;
-  (os << ... << parts);
-  return os.str();
-}
+using detail::concat;
 
 std::vector<Point2> to_points(const std::vector<Vec2>& v) {
   std::vector<Point2> out;
@@ -151,9 +147,8 @@ class Builder {
   Builder(const LayoutConfig& config, std::uint64_t seed) : cfg_(config), rng_(seed) {}
 
   std::string validate() const {
-    auto bad = [](const char* key, double v, double lo, double hi) -> std::string {
-      if (std::isfinite(v) && v >= lo && v <= hi) return {};
-      return concat("layout.", key, ": must be in [", lo, ", ", hi, "] (got ", v, ")");
+    auto bad = [](const char* key, double v, double lo, double hi) {
+      return detail::check_range("layout", key, v, lo, hi);
     };
     for (const std::string& e :
          {bad("approach_length_m", cfg_.approach_length_m, 40.0, 1000.0),
@@ -239,10 +234,10 @@ class Builder {
       arm.minor = name == minor;
       arm.phase = (name == "north" || name == "south") ? 0 : 1;
       const int index = static_cast<int>(arms_.size());
-      LaneInfo approach{LaneRole::kApproach, index, -1, kInf, false, {}};
+      LaneInfo approach{LaneRole::kApproach, index, kInf, false, {}};
       arm.approach_lane = add_lane({u * d1 + n * half, u * d0 + n * half}, approach,
                                    map::TurnType::kStraight, cfg_.approach_length_m - stop_back);
-      LaneInfo exit{LaneRole::kExit, index, -1, kInf, false, {}};
+      LaneInfo exit{LaneRole::kExit, index, kInf, false, {}};
       arm.exit_lane = add_lane({u * d0 - n * half, u * d1 - n * half}, exit);
       arms_.push_back(arm);
     }
@@ -267,8 +262,7 @@ class Builder {
           type = turn > 0 ? map::TurnType::kLeft : map::TurnType::kRight;
           centre = bezier(p0, ua * -1.0, p3, ub);
         }
-        LaneInfo info{
-            LaneRole::kInternal, static_cast<int>(a), static_cast<int>(b), 0.0, false, {}};
+        LaneInfo info{LaneRole::kInternal, static_cast<int>(a), 0.0, false, {}};
         const LaneId id = add_lane(std::move(centre), info, type);
         spec(arms_[a].approach_lane).successors.push_back(id);
         spec(id).successors.push_back(arms_[b].exit_lane);
@@ -300,17 +294,17 @@ class Builder {
       const int a = static_cast<int>(arm);
       // Past arm k's axis: from its exit point to its entry point.
       passing[k] = add_lane(arc(r, theta - kRingJoinAngleRad, theta + kRingJoinAngleRad),
-                            {LaneRole::kInternal, a, -1, 0.0, false, {}}, map::TurnType::kLeft);
+                            {LaneRole::kInternal, a, 0.0, false, {}}, map::TurnType::kLeft);
       // From arm k's entry point to the next arm's exit point.
       onward[k] = add_lane(arc(r, theta + kRingJoinAngleRad, theta_next - kRingJoinAngleRad),
-                           {LaneRole::kInternal, a, -1, 0.0, false, {}}, map::TurnType::kLeft);
+                           {LaneRole::kInternal, a, 0.0, false, {}}, map::TurnType::kLeft);
       const Vec2 u = unit(theta), nn = left_normal(u);
       const double in = theta + kRingJoinAngleRad, out = theta - kRingJoinAngleRad;
       entries[k] =
           add_lane(bezier(u * d0 + nn * half, u * -1.0, unit(in) * r, left_normal(unit(in))),
-                   {LaneRole::kInternal, a, -1, 0.0, true, {}}, map::TurnType::kRight);
+                   {LaneRole::kInternal, a, 0.0, true, {}}, map::TurnType::kRight);
       exits[k] = add_lane(bezier(unit(out) * r, left_normal(unit(out)), u * d0 - nn * half, u),
-                          {LaneRole::kInternal, a, a, 0.0, false, {}}, map::TurnType::kRight);
+                          {LaneRole::kInternal, a, 0.0, false, {}}, map::TurnType::kRight);
     }
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t kn = (k + 1) % n;

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "cooperrisk/sim/detail/text.hpp"
 #include "geometry.hpp"
 
 namespace cooperrisk::sim {
@@ -28,12 +29,7 @@ constexpr double kDawdleMinSpeedMps = 2.0;
 constexpr double kKerbDwellMinS = 2.0;
 constexpr double kKerbDwellMaxS = 12.0;
 
-template <typename... Parts>
-std::string concat(const Parts&... parts) {
-  std::ostringstream os;
-  (os << ... << parts);
-  return os.str();
-}
+using detail::concat;
 
 // Time to cover `d` [m] from speed v accelerating at `a` up to `v_max` (an optimistic,
 // i.e. early, arrival estimate for gap acceptance).
@@ -54,9 +50,8 @@ struct Dimensions {
 }  // namespace
 
 std::string validate(const TrafficConfig& c) {
-  auto range = [](const char* key, double v, double lo, double hi) -> std::string {
-    if (std::isfinite(v) && v >= lo && v <= hi) return {};
-    return concat("traffic.", key, ": must be in [", lo, ", ", hi, "] (got ", v, ")");
+  auto range = [](const char* key, double v, double lo, double hi) {
+    return detail::check_range("traffic", key, v, lo, hi);
   };
   const TrafficMix& m = c.mix;
   for (const std::string& e :

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "cooperrisk/core/random.hpp"
+#include "cooperrisk/sim/detail/text.hpp"
 #include "cooperrisk/sim/scenario.hpp"
 
 namespace cooperrisk::sim {
@@ -11,12 +12,7 @@ namespace {
 constexpr std::uint64_t kLayoutStream = 1;
 constexpr std::uint64_t kTrafficStream = 2;
 
-template <typename... Parts>
-std::string concat(const Parts&... parts) {
-  std::ostringstream os;
-  (os << ... << parts);
-  return os.str();
-}
+using detail::concat;
 
 class GeneratedWorld final : public WorldSource {
  public:

@@ -31,7 +31,8 @@ std::optional<ScenarioSite> scenario_site(const ScenarioConfig& config, std::str
     return site;
   }
   if (config.world == WorldKind::kDataset) {
-    return fail("world: dataset: agents of a dataset replay its recorded point clouds (not simulated)");
+    return fail(
+        "world: dataset: agents of a dataset replay its recorded point clouds (not simulated)");
   }
   // CommonRoad and tracks CSV: the recording has no static occluders we read.
   for (const ReplayAgentConfig& a : config.replay.agents) {

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cooperrisk/sim/detail/text.hpp"
 #include "cooperrisk/sim/kinematic_bicycle.hpp"
 
 namespace cooperrisk::sim {
@@ -14,19 +15,13 @@ constexpr const char* kTickCounter = "tick";
 
 std::int64_t to_ns(double t_s) { return static_cast<std::int64_t>(std::llround(t_s * 1e9)); }
 
-template <typename... Parts>
-std::string concat(const Parts&... parts) {
-  std::ostringstream os;
-  (os << ... << parts);
-  return os.str();
-}
+using detail::concat;
 
 }  // namespace
 
 std::string validate(const WorldNodeConfig& c) {
-  auto range = [](const char* key, double v, double lo, double hi) -> std::string {
-    if (std::isfinite(v) && v >= lo && v <= hi) return {};
-    return concat("world.", key, ": must be in [", lo, ", ", hi, "] (got ", v, ")");
+  auto range = [](const char* key, double v, double lo, double hi) {
+    return detail::check_range("world", key, v, lo, hi);
   };
   for (const std::string& e : {range("rate_hz", c.rate_hz, 0.1, 1000.0),
                                range("lock_step_timeout_s", c.lock_step_timeout_s, 0.01, 3600.0),

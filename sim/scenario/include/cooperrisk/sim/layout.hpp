@@ -176,8 +176,6 @@ struct LaneInfo {
   LaneRole role = LaneRole::kInternal;
   /// Arm of an approach or exit lane; for internal lanes the arm the movement comes from.
   int arm = -1;
-  /// Internal lanes of a turn movement: the arm it leads to (-1 on a roundabout ring).
-  int to_arm = -1;
   /// Smallest radius of curvature along the lane [m]; +infinity when straight.
   double min_radius_m = 0.0;
   /// The roundabout entry lane (yields to the ring).

@@ -6,12 +6,9 @@
 // time in seconds since the start of the scenario (t = 0 is the first published frame).
 // Threading: not thread-safe; the world node owns one source and calls it from one thread.
 
-#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <string_view>
-#include <utility>
 #include <vector>
 
 #include "cooperrisk/map/lane_graph.hpp"
