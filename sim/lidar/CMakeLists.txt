@@ -7,4 +7,4 @@ add_library(cooperrisk_lidar STATIC
 add_library(cooperrisk::lidar ALIAS cooperrisk_lidar)
 target_include_directories(cooperrisk_lidar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # map only for the map::Occluder type in the scene.
-target_link_libraries(cooperrisk_lidar PUBLIC cooperrisk_map PRIVATE cooperrisk_warnings)
+target_link_libraries(cooperrisk_lidar PUBLIC cooperrisk_map PRIVATE cooperrisk_geometry cooperrisk_warnings)

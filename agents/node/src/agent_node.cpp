@@ -79,7 +79,7 @@ AgentNode::AgentNode(bus::Bus& bus, const AgentNodeConfig& config,
   }
   kind_ = me->kind;
   rsu_mount_ = me->pose;
-  occluders_ = site->occluders;
+  scene_.occluders = site->occluders;
   lidar_config_ = lidar_for(config, kind_, rsu_mount_);
   lidar_ = sim::LidarSimulator(lidar_config_);
   lidar_rng_.seed(lidar_config_.seed ^ stable_hash(config.agent_id));
@@ -101,8 +101,8 @@ std::vector<msg::Detection> AgentNode::detect(const sim::LidarScene& scene,
     // the detector drops the points on them (they are not road users).
     const double c = std::cos(carrier.yaw_rad), sn = std::sin(carrier.yaw_rad);
     std::vector<geometry::Polygon> regions;
-    regions.reserve(occluders_.size());
-    for (const map::Occluder& o : occluders_) {
+    regions.reserve(scene.occluders.size());
+    for (const map::Occluder& o : scene.occluders) {
       geometry::Polygon& poly = regions.emplace_back();
       for (const map::Point2& p : o.polygon) {
         const double dx = p.x_m - carrier.x_m, dy = p.y_m - carrier.y_m;
@@ -180,8 +180,8 @@ void AgentNode::on_ground_truth(const msg::GroundTruth& truth) {
     carrier = {rsu_mount_.x_m, rsu_mount_.y_m, 0.0, 0.0, 0.0, rsu_mount_.yaw_rad};
   }
   const auto started = std::chrono::steady_clock::now();
-  sim::LidarScene scene;
-  scene.occluders = occluders_;
+  sim::LidarScene& scene = scene_;  // the occluders are set once; participants per tick
+  scene.participants.clear();
   participant_class_.clear();
   for (const msg::GroundTruthObject& o : truth.objects) {
     if (self && o.object_id == *self) continue;

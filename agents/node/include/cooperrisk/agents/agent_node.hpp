@@ -90,8 +90,8 @@ class AgentNode {
   bus::Bus& bus_;
   AgentNodeConfig config_;
   msg::AgentKind kind_ = msg::AgentKind::kCav;
-  msg::Pose3 rsu_mount_;  // RSUs: sensor mount in the world
-  std::vector<map::Occluder> occluders_;
+  msg::Pose3 rsu_mount_;   // RSUs: sensor mount in the world
+  sim::LidarScene scene_;  // static occluders; this tick's participants
   sim::LidarConfig lidar_config_;
   sim::LidarSimulator lidar_;
   std::optional<LidarDetector> pcl_;
