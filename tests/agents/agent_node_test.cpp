@@ -143,6 +143,26 @@ TEST_F(Fixture, LockStepWithTwoAgentsAsPeers) {
   EXPECT_EQ(cav.last_tick(), 10u);
 }
 
+TEST_F(Fixture, AReSentTickIsAnsweredAgainButProcessedOnce) {
+  AgentNode node(bus, agent("rsu1"), scenario);
+  std::vector<msg::Status> reports;
+  auto s = bus.subscribe<msg::Status>("v2x/status", bus::QoS::reliable(100),
+                                      [&](const msg::Status& st, const bus::SampleInfo&) {
+                                        if (st.node_name == "rsu1") reports.push_back(st);
+                                      });
+  sim::WorldNode w(bus, *world, {});
+  w.publish_next_tick();
+  drain();
+  w.republish_last_tick();  // as while waiting for a lock-step peer
+  w.republish_last_tick();
+  drain();
+  EXPECT_EQ(node.counters().ticks, 1u);
+  EXPECT_EQ(node.link_counters().submitted, 1u);
+  ASSERT_EQ(reports.size(), 3u);
+  EXPECT_EQ(reports[1], reports[0]);
+  EXPECT_EQ(reports[2], reports[0]);
+}
+
 TEST(AgentNodeConfig, UnknownAgentNamesTheOnesThereAre) {
   auto scenario = config::load_file<sim::ScenarioConfig>(std::string(COOPERRISK_SCENARIO_DIR) +
                                                          "/t_junction.yaml");

@@ -155,9 +155,16 @@ void AgentNode::publish_status(std::int64_t stamp_ns, std::uint64_t tick, double
                 {"link_rejected", l.rejected}};
   sim::report_tick(s, tick);
   status_pub_.publish(s);
+  last_status_ = std::move(s);
 }
 
 void AgentNode::on_ground_truth(const msg::GroundTruth& truth) {
+  // The world re-sends a tick while it waits for lock-step reports: answer it again,
+  // but process (scan, detect, share) every tick once.
+  if (last_tick_ && truth.frame <= *last_tick_) {
+    status_pub_.publish(last_status_);
+    return;
+  }
   ++counters_.ticks;
   last_tick_ = truth.frame;
   const std::int64_t t = truth.stamp_ns;

@@ -102,6 +102,7 @@ class AgentNode {
   std::vector<msg::ObjectClass> participant_class_;  // of the scene's participants
   std::uint32_t sequence_ = 0;
   std::optional<std::uint64_t> last_tick_;
+  msg::Status last_status_;  // re-sent when the world re-sends a tick
   AgentCounters counters_;
   bus::Publisher<msg::AgentInfo> info_pub_;
   bus::Publisher<msg::DetectionFrame> detections_pub_;
