@@ -34,6 +34,7 @@ add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(agents)
+add_subdirectory(fusion_server)
 add_subdirectory(eval)
 add_subdirectory(tools)
 

@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(assignment)
 add_subdirectory(msg)
 add_subdirectory(geometry)
 add_subdirectory(bus)

@@ -1,0 +1,1 @@
+# Optimal assignment (cooperrisk_assignment): filled in by its first code.

@@ -1,0 +1,1 @@
+# Late fusion library (cooperrisk_fusion): filled in by its first code.

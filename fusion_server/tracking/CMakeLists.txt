@@ -1,0 +1,1 @@
+# Tracker library (cooperrisk_tracking): filled in by its first code.

@@ -1,0 +1,1 @@
+# Late fusion tests (fusion_server/fusion). Included from tests/fusion/CMakeLists.txt.

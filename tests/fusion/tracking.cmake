@@ -1,0 +1,1 @@
+# Tracker and assignment tests (fusion_server/tracking, common/assignment). Included from tests/fusion/CMakeLists.txt.
