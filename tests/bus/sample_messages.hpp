@@ -51,6 +51,8 @@ inline msg::FusedObjects sample_fused_objects(int seed, std::string ego = "cav1"
   m.stamp_ns = 5'000'000'000LL + seed;
   m.capture_stamp_ns = 4'900'000'000LL + seed;
   m.ego_pose = sample_pose(seed, 2);
+  m.perception_mode = "v2x";
+  m.agents_fused = 3;
   for (int i = 0; i < 2; ++i) {
     msg::TrackedObject o;
     o.track_id = 70000U + static_cast<unsigned>(i);
@@ -58,6 +60,10 @@ inline msg::FusedObjects sample_fused_objects(int seed, std::string ego = "cav1"
     o.box = sample_box(seed, 5 + i);
     o.vx_mps = 3.5 + i;
     o.vy_mps = -1.25;
+    o.score = 0.75F - 0.125F * static_cast<float>(i);
+    o.ax_mps2 = 0.5 * (i + 1);
+    o.ay_mps2 = -0.25;
+    o.yaw_rate_radps = 0.0625 * (i + 1);
     for (int k = 0; k < 16; ++k) o.covariance[k] = 0.1 * (k + 1) + i;
     for (int h = 0; h < 5; ++h) {
       o.history.push_back({m.stamp_ns - 500'000'000LL * (5 - h), v(seed, h), -v(seed, h), 0.1 * h,

@@ -84,14 +84,20 @@ DemoScene make_demo_scene(double t_s) {
   }
 
   const msg::Pose3 ego = s.agents.front().shared_pose;
-  s.fused = {"cav1", stamp, stamp, ego, {}};
+  s.fused = {"cav1", stamp, stamp, ego, "gt", 1, {}};
   s.predictions = {"cav1", stamp, stamp, false, "demo_constant_velocity", {}};
   for (const auto& o : s.ground_truth.objects) {
     if (o.agent_id == "cav1") continue;
     const auto local = to_frame(o.box, ego);
     const double c = std::cos(-ego.yaw_rad), sn = std::sin(-ego.yaw_rad);
     const double vx = c * o.vx_mps - sn * o.vy_mps, vy = sn * o.vx_mps + c * o.vy_mps;
-    msg::TrackedObject t{o.object_id, o.object_class, local, vx, vy, {}, {}};
+    msg::TrackedObject t;
+    t.track_id = o.object_id;
+    t.object_class = o.object_class;
+    t.score = 1.0F;
+    t.box = local;
+    t.vx_mps = vx;
+    t.vy_mps = vy;
     for (int k = 0; k < 4; ++k) t.covariance[static_cast<std::size_t>(k * 5)] = 0.25;
     for (int h = 4; h >= 1; --h) {
       t.history.push_back({stamp - h * 500'000'000LL, local.x_m - vx * 0.5 * h,

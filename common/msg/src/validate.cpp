@@ -175,6 +175,9 @@ void check_rules(Checker& c, const Detection& d) {
   if (d.score < 0.0F || d.score > 1.0F) c.fail("must be in [0, 1]", "score");
 }
 void check_rules(Checker& c, const DetectionFrame& m) { require_key(c, m.agent_id, "agent_id"); }
+void check_rules(Checker& c, const TrackedObject& o) {
+  if (o.score < 0.0F || o.score > 1.0F) c.fail("must be in [0, 1]", "score");
+}
 void check_rules(Checker& c, const FusedObjects& m) { require_key(c, m.ego_id, "ego_id"); }
 void check_rules(Checker& c, const PredictedStep& s) {
   if (s.sigma_x_m < 0 || s.sigma_y_m < 0) c.fail("sigmas must be >= 0");

@@ -25,9 +25,11 @@
 #define COOPERRISK_FIELDS_TrackState(F) \
   F(stamp_ns) F(x_m) F(y_m) F(yaw_rad) F(vx_mps) F(vy_mps)
 #define COOPERRISK_FIELDS_TrackedObject(F) \
-  F(track_id) F(object_class) F(box) F(vx_mps) F(vy_mps) F(covariance) F(history)
+  F(track_id) F(object_class) F(score) F(box) F(vx_mps) F(vy_mps) F(ax_mps2) F(ay_mps2) \
+  F(yaw_rate_radps) F(covariance) F(history)
 #define COOPERRISK_FIELDS_FusedObjects(F) \
-  F(ego_id) F(stamp_ns) F(capture_stamp_ns) F(ego_pose) F(objects)
+  F(ego_id) F(stamp_ns) F(capture_stamp_ns) F(ego_pose) F(perception_mode) F(agents_fused) \
+  F(objects)
 #define COOPERRISK_FIELDS_PredictedStep(F) \
   F(t_s) F(x_m) F(y_m) F(sigma_x_m) F(sigma_y_m) F(rho) F(heading_rad) F(speed_mps)
 #define COOPERRISK_FIELDS_PredictedMode(F) F(weight) F(steps)

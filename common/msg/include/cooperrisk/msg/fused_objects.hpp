@@ -25,9 +25,13 @@ struct TrackState {
 struct TrackedObject {
   std::uint32_t track_id = 0;         ///< stable over the track's life
   ObjectClass object_class = ObjectClass::kUnknown;
+  float score = 0.0F;                 ///< track confidence [0, 1]
   Box3 box;                           ///< ego frame
   double vx_mps = 0.0;
   double vy_mps = 0.0;
+  double ax_mps2 = 0.0;               ///< acceleration estimate, ego frame
+  double ay_mps2 = 0.0;
+  double yaw_rate_radps = 0.0;
   std::array<double, 16> covariance{};  ///< 4x4 row-major over (x, y, vx, vy)
   std::vector<TrackState> history;    ///< oldest first
   bool operator==(const TrackedObject&) const = default;
@@ -39,6 +43,8 @@ struct FusedObjects {
   std::int64_t stamp_ns = 0;          ///< fusion tick
   std::int64_t capture_stamp_ns = 0;  ///< oldest capture stamp that contributed
   Pose3 ego_pose;                     ///< world pose of the ego frame
+  std::string perception_mode;        ///< v2x, single or gt
+  std::uint32_t agents_fused = 0;     ///< agents whose frames contributed (the ego included)
   std::vector<TrackedObject> objects;
   bool operator==(const FusedObjects&) const = default;
 };
