@@ -3,7 +3,8 @@ add_library(cooperrisk_lidar STATIC
   src/lidar.cpp
   src/lidar_config.cpp
   src/lidar_geometry.cpp
-  src/lidar_ray_cast.cpp)
+  src/lidar_ray_cast.cpp
+  src/lidar_visibility.cpp)
 add_library(cooperrisk::lidar ALIAS cooperrisk_lidar)
 target_include_directories(cooperrisk_lidar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # map only for the map::Occluder type in the scene.

@@ -7,6 +7,8 @@ cooperrisk_add_gtest(sim_lidar_ray_cast_test SOURCES lidar_ray_cast_test.cpp
                      LIBRARIES cooperrisk_lidar LABELS unit)
 cooperrisk_add_gtest(sim_lidar_scan_test SOURCES lidar_scan_test.cpp
                      LIBRARIES cooperrisk_lidar LABELS unit)
+cooperrisk_add_gtest(sim_lidar_visibility_test SOURCES lidar_visibility_test.cpp
+                     LIBRARIES cooperrisk_lidar LABELS unit)
 
 if(COOPERRISK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
