@@ -1,5 +1,6 @@
 // cooperrisk-agent: one CAV or roadside unit: simulated LiDAR, detection, V2X sharing.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -53,7 +54,11 @@ int main(int argc, char** argv) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < deadline &&
          (ticks == 0 || node->counters().ticks < ticks)) {
-    bus->spin_once(std::chrono::milliseconds(10));
+    // Wall timing: wake up in time for the next held frame (the link's timer).
+    std::chrono::nanoseconds wait = std::chrono::milliseconds(10);
+    if (const auto next = node->time_to_next_release()) wait = std::min(wait, *next);
+    bus->spin_once(wait);
+    node->release_due();
   }
   const auto& c = node->counters();
   const auto& l = node->link_counters();

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "cooperrisk/bus/inproc_bus.hpp"
 #include "cooperrisk/core/config.hpp"
@@ -161,6 +162,53 @@ TEST_F(Fixture, AReSentTickIsAnsweredAgainButProcessedOnce) {
   ASSERT_EQ(reports.size(), 3u);
   EXPECT_EQ(reports[1], reports[0]);
   EXPECT_EQ(reports[2], reports[0]);
+}
+
+TEST_F(Fixture, WallTimingReallyHoldsTheFrameBackForItsLatency) {
+  AgentNodeConfig c = agent("rsu1");
+  c.timing = LinkTiming::kWall;
+  c.link.latency_fixed_s = 0.2;
+  AgentNode node(bus, c, scenario);
+  std::optional<std::chrono::steady_clock::time_point> arrived;
+  std::vector<msg::DetectionFrame> shared;
+  auto sub = bus.subscribe<msg::DetectionFrame>(
+      "v2x/detections", bus::QoS::reliable(10),
+      [&](const msg::DetectionFrame& f, const bus::SampleInfo&) {
+        shared.push_back(f);
+        arrived = std::chrono::steady_clock::now();
+      });
+  sim::WorldNode w(bus, *world, {});
+  EXPECT_FALSE(node.time_to_next_release().has_value());  // nothing held yet
+  const auto ticked = std::chrono::steady_clock::now();
+  w.publish_next_tick();
+  drain();
+  // Held: the frame is not out even though its tick has been processed.
+  ASSERT_TRUE(node.time_to_next_release().has_value());
+  EXPECT_GT(*node.time_to_next_release(), 100ms);
+  EXPECT_TRUE(shared.empty());
+  // The process loop: spin no longer than the next release, then release.
+  const auto deadline = ticked + 10s;
+  while (shared.empty() && std::chrono::steady_clock::now() < deadline) {
+    bus.spin_once(std::min<std::chrono::nanoseconds>(
+        10ms, node.time_to_next_release().value_or(10ms)));
+    node.release_due();
+    drain();
+  }
+  ASSERT_EQ(shared.size(), 1u);
+  EXPECT_GE(*arrived - ticked, 200ms);  // never early
+  EXPECT_LT(*arrived - ticked, 2s);     // and released (a loaded machine may be late)
+  EXPECT_GE(shared[0].publish_stamp_ns - shared[0].capture_stamp_ns, 200'000'000);
+  EXPECT_FALSE(node.time_to_next_release().has_value());
+  EXPECT_EQ(node.counters().frames_shared, 1u);
+}
+
+TEST_F(Fixture, SimTimingIgnoresTheWallClock) {
+  AgentNodeConfig c = agent("rsu1");
+  c.link.latency_fixed_s = 0.0;
+  AgentNode node(bus, c, scenario);
+  EXPECT_FALSE(node.time_to_next_release().has_value());
+  node.release_due();  // a no-op in sim timing
+  EXPECT_EQ(node.counters().frames_shared, 0u);
 }
 
 TEST(AgentNodeConfig, UnknownAgentNamesTheOnesThereAre) {

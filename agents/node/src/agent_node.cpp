@@ -1,5 +1,7 @@
 #include "cooperrisk/agents/agent_node.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -13,6 +15,12 @@ namespace cooperrisk::agents {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+std::int64_t steady_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 // FNV-1a: a stable per-agent seed offset (std::hash is not portable).
 std::uint64_t stable_hash(const std::string& s) {
@@ -221,13 +229,39 @@ void AgentNode::on_ground_truth(const msg::GroundTruth& truth) {
     ++counters_.rejected_inputs;
     if (error.empty()) error = "link: " + submitted.error;
   }
-  for (LinkFrame& due : link_.pop_due(t)) {
-    due.detections.publish_stamp_ns = t;
+  if (config_.timing == LinkTiming::kSim) {
+    publish_due(t);
+  } else {
+    // The sweep is "captured" now on the wall clock: the link's latency runs from here.
+    data_minus_steady_ns_ = t - steady_now_ns();
+    release_due();
+  }
+  publish_status(t, truth.frame, detect_s, error);
+}
+
+void AgentNode::publish_due(std::int64_t now_ns) {
+  for (LinkFrame& due : link_.pop_due(now_ns)) {
+    due.detections.publish_stamp_ns = now_ns;
     info_pub_.publish(due.info);
     detections_pub_.publish(due.detections);
     ++counters_.frames_shared;
   }
-  publish_status(t, truth.frame, detect_s, error);
+}
+
+std::int64_t AgentNode::data_clock_now_ns() const {
+  return steady_now_ns() + data_minus_steady_ns_;
+}
+
+void AgentNode::release_due() {
+  if (config_.timing != LinkTiming::kWall || !last_tick_) return;
+  publish_due(data_clock_now_ns());
+}
+
+std::optional<std::chrono::nanoseconds> AgentNode::time_to_next_release() const {
+  if (config_.timing != LinkTiming::kWall) return std::nullopt;
+  const std::optional<std::int64_t> next = link_.next_delivery_ns();
+  if (!next) return std::nullopt;
+  return std::chrono::nanoseconds(std::max<std::int64_t>(0, *next - data_clock_now_ns()));
 }
 
 }  // namespace cooperrisk::agents

@@ -7,9 +7,14 @@
 // has no link effects. Every tick it publishes a Status with its stage latencies and
 // counters and, for lock-step, the tick it processed.
 //
-// Time: the node runs on the world's sim time (v2x/clock / ground-truth stamps); frames
-// leave the link at capture + latency on that clock, so 300 ms arrive 3 ticks late.
-// Threading: one thread spins the bus; callbacks do all the work.
+// Time (LinkTiming): in `sim` timing (the default) the node runs on the world's sim time
+// (ground-truth stamps) and releases due frames on each tick, so 300 ms arrive exactly 3
+// ticks late and a run is deterministic. In `wall` timing the link really holds frames
+// back: the stamps stay those of the data, but a frame leaves when the wall clock has
+// advanced by its latency since the sweep was processed; the process's loop calls
+// release_due() and waits no longer than time_to_next_release(). Wall timing is for a
+// world paced at real time (time_scale 1) or live data.
+// Threading: one thread spins the bus and calls release_due(); callbacks do the work.
 
 #include <chrono>
 #include <cstdint>
@@ -33,6 +38,13 @@ constexpr auto enum_names(DetectorKind) {
                     std::pair{DetectorKind::kModel, std::string_view("model")}};
 }
 
+/// When the link releases held frames: on the 10 Hz sim-time stream or in wall time.
+enum class LinkTiming { kSim, kWall };
+constexpr auto enum_names(LinkTiming) {
+  return std::array{std::pair{LinkTiming::kSim, std::string_view("sim")},
+                    std::pair{LinkTiming::kWall, std::string_view("wall")}};
+}
+
 struct AgentNodeConfig {
   /// This agent's id in the scenario (e.g. cav1, rsu2).
   std::string agent_id;
@@ -46,6 +58,7 @@ struct AgentNodeConfig {
   DetectorModelConfig model;
   /// The V2X link of this agent's shared stream.
   LinkConfig link;
+  LinkTiming timing = LinkTiming::kSim;
 
   template <class V>
   void visit_config(V& v) {
@@ -56,6 +69,8 @@ struct AgentNodeConfig {
     v("pcl", pcl, "PCL detector settings");
     v("model", model, "detector error model settings");
     v("link", link, "V2X link of the shared stream (latency, loss, pose noise)");
+    v("timing", timing,
+      "sim (frames released on the sim-time ticks) or wall (held back in real time)");
   }
 };
 
@@ -79,6 +94,13 @@ class AgentNode {
   /// The last tick processed, if any.
   [[nodiscard]] std::optional<std::uint64_t> last_tick() const { return last_tick_; }
 
+  /// Wall timing: publishes the frames whose latency has elapsed on the wall clock; call
+  /// it from the spinning thread after every spin. Sim timing: does nothing (ticks do).
+  void release_due();
+  /// Wall timing: how long until the next held frame is due (zero when one is overdue),
+  /// nullopt when none is held or in sim timing. Bounds the spin timeout.
+  [[nodiscard]] std::optional<std::chrono::nanoseconds> time_to_next_release() const;
+
  private:
   void on_ground_truth(const msg::GroundTruth& truth);
   std::vector<msg::Detection> detect(const sim::LidarScene& scene, const sim::LidarScan& scan,
@@ -86,6 +108,10 @@ class AgentNode {
                                      const sim::Rigid3& world_from_sensor, std::string* error);
   void publish_status(std::int64_t stamp_ns, std::uint64_t tick, double detect_s,
                       const std::string& detail);
+  /// Publishes every frame due at `now_ns` (the data's clock) with that publish stamp.
+  void publish_due(std::int64_t now_ns);
+  /// Wall timing: the data clock now, from the wall clock and the last tick's offset.
+  [[nodiscard]] std::int64_t data_clock_now_ns() const;
 
   bus::Bus& bus_;
   AgentNodeConfig config_;
@@ -102,6 +128,8 @@ class AgentNode {
   std::vector<msg::ObjectClass> participant_class_;  // of the scene's participants
   std::uint32_t sequence_ = 0;
   std::optional<std::uint64_t> last_tick_;
+  // Wall timing: data stamp minus steady-clock time at the last processed tick.
+  std::int64_t data_minus_steady_ns_ = 0;
   msg::Status last_status_;  // re-sent when the world re-sends a tick
   AgentCounters counters_;
   bus::Publisher<msg::AgentInfo> info_pub_;
