@@ -154,6 +154,7 @@ void AgentNode::publish_status(std::int64_t stamp_ns, std::uint64_t tick, double
   s.latencies = {{"scan_and_detect", detect_s}};
   const LinkCounters& l = link_.counters();
   s.counters = {{"frames_shared", counters_.frames_shared},
+                {"ego_frames", counters_.ego_frames},
                 {"detections", counters_.detections},
                 {"rejected_inputs", counters_.rejected_inputs},
                 {"not_in_ground_truth", counters_.not_in_ground_truth},
@@ -223,7 +224,10 @@ void AgentNode::on_ground_truth(const msg::GroundTruth& truth) {
   frame.detections.publish_stamp_ns = t;
   frame.detections.sensor_pose = sensor_pose_in_world(carrier, mount);
   frame.detections.detections = std::move(detections);
-  if (kind_ == msg::AgentKind::kCav) ego_pub_.publish(frame.detections);  // the ego's own view
+  if (kind_ == msg::AgentKind::kCav) {  // the ego's own view
+    ego_pub_.publish(frame.detections);
+    ++counters_.ego_frames;
+  }
   const SubmitResult submitted = link_.submit(frame);
   if (submitted.status == SubmitStatus::kRejected) {
     ++counters_.rejected_inputs;

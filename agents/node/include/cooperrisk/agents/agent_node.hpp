@@ -77,6 +77,7 @@ struct AgentNodeConfig {
 struct AgentCounters {
   std::uint64_t ticks = 0;
   std::uint64_t frames_shared = 0;        ///< left the link (published on v2x/detections)
+  std::uint64_t ego_frames = 0;           ///< CAVs: published on v2x/ego_detections
   std::uint64_t detections = 0;           ///< in all captured frames
   std::uint64_t rejected_inputs = 0;      ///< bad ground truth or point clouds (see Status)
   std::uint64_t not_in_ground_truth = 0;  ///< ticks in which this CAV was missing
