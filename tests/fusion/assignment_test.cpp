@@ -157,7 +157,7 @@ TEST(AssignmentTest, MatchesBruteForceOnRandomMatrices) {
     const std::size_t rows = size(rng);
     const std::size_t cols = size(rng);
     const double forbidden_share = (trial % 3) * 0.3;  // 0, 0.3, 0.6
-    const bool integer = trial % 2 == 0;                // many ties
+    const bool integer = trial % 2 == 0;               // many ties
     std::vector<double> c(rows * cols);
     for (double& x : c) {
       x = unit(rng) < forbidden_share ? kInf : cost(rng);
