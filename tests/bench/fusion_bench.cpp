@@ -49,7 +49,9 @@ std::vector<Object> intersection(std::mt19937_64& rng) {
         const double v = dir * speed(rng);
         const double yaw = along_x ? (dir > 0 ? 0.0 : kPi) : (dir > 0 ? kPi / 2 : -kPi / 2);
         Object o{{along_x ? s : -lane, along_x ? lane : s, 0.8, 4.6, 1.9, 1.6, yaw},
-                 along_x ? v : 0.0, along_x ? 0.0 : v, msg::ObjectClass::kCar};
+                 along_x ? v : 0.0,
+                 along_x ? 0.0 : v,
+                 msg::ObjectClass::kCar};
         out.push_back(o);
       }
     }
@@ -58,7 +60,9 @@ std::vector<Object> intersection(std::mt19937_64& rng) {
   for (int i = 0; i < 24; ++i) {
     const double cx = (i % 2 == 0 ? 1.0 : -1.0) * 10.0;
     const double cy = (i % 4 < 2 ? 1.0 : -1.0) * 10.0;
-    out.push_back({{cx + corner(rng), cy + corner(rng), 0.9, 0.6, 0.6, 1.7, 0.0}, 1.0, 0.0,
+    out.push_back({{cx + corner(rng), cy + corner(rng), 0.9, 0.6, 0.6, 1.7, 0.0},
+                   1.0,
+                   0.0,
                    msg::ObjectClass::kPedestrian});
   }
   return out;
@@ -98,8 +102,9 @@ SourceFrame observe(const Agent& agent, const std::vector<Object>& objects, std:
     noisy.x_m += pos(rng);
     noisy.y_m += pos(rng);
     noisy.yaw_rad += yaw(rng);
-    msg::Detection d{o->object_class, score(rng), geometry::box_to_child(noisy, world_from_sensor),
-                     agent.own_velocity, 0.0, 0.0};
+    msg::Detection d{
+        o->object_class,    score(rng), geometry::box_to_child(noisy, world_from_sensor),
+        agent.own_velocity, 0.0,        0.0};
     if (agent.own_velocity) {
       const geometry::Vec3 v = world_from_sensor.rotate_inverse({o->vx_mps, o->vy_mps, 0.0});
       d.vx_mps = v.x;
@@ -162,6 +167,20 @@ void BM_Fuse4Agents100Detections(benchmark::State& state) {
   state.counters["propagated"] = static_cast<double>(r.counts.propagated);
 }
 BENCHMARK(BM_Fuse4Agents100Detections)->Unit(benchmark::kMicrosecond);
+
+// The same without the lookup (its linear scan over the objects is the stand-in's cost,
+// not fusion's): cav2's stale detections stay where they were seen.
+void BM_Fuse4Agents100DetectionsNoLookup(benchmark::State& state) {
+  const Scene& s = scene();
+  FusionResult r;
+  for (auto _ : state) {
+    r = fuse(FusionConfig{}, s.ego, s.frames, kTickNs);
+    benchmark::DoNotOptimize(r.detections.data());
+  }
+  state.counters["kept"] = static_cast<double>(r.counts.kept);
+  state.counters["propagated"] = static_cast<double>(r.counts.propagated);
+}
+BENCHMARK(BM_Fuse4Agents100DetectionsNoLookup)->Unit(benchmark::kMicrosecond);
 
 // The NMS input of the tick above: every detection as an ego-frame box.
 struct NmsInput {

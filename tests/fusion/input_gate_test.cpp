@@ -1,6 +1,8 @@
 // Input gate (fusion_server/fusion): every frame and detection rule with its counter
 // and message, isolation between agents, silence timeout and resume, NaN handling,
 // the agent limit and the config's validate().
+#include "cooperrisk/fusion/input_gate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <map>
 #include <numbers>
 #include <string>
-
-#include "cooperrisk/fusion/input_gate.hpp"
 
 namespace cooperrisk::fusion {
 namespace {
@@ -73,9 +73,8 @@ TEST(InputGate, ActiveFramesAreOrderedByIdAndMarkTheEgo) {
 
 // Sends `bad` from rsu1 between clean frames of cav1, and checks the rejection is
 // counted under `counter` with a message naming `field`, and that cav1 is untouched.
-void expect_frame_rejected(const msg::DetectionFrame& bad, std::int64_t now_ns,
-                           FrameRejection why, const std::string& counter,
-                           const std::string& field, InputGate& gate) {
+void expect_frame_rejected(const msg::DetectionFrame& bad, std::int64_t now_ns, FrameRejection why,
+                           const std::string& counter, const std::string& field, InputGate& gate) {
   (void)gate.on_frame(frame_of("cav1", 1, now_ns - 100 * kMs), now_ns);
   const FrameVerdict v = gate.on_frame(bad, now_ns);
   EXPECT_EQ(v.rejection, why);
@@ -122,20 +121,20 @@ TEST(InputGate, RejectsFutureAndStaleCaptureStamps) {
   EXPECT_TRUE(gate3.on_frame(frame_of("rsu1", 2, kT0 - 1000 * kMs), kT0).accepted());
   // Extreme stamps are stale, without overflow.
   InputGate gate4;
-  const FrameVerdict v = gate4.on_frame(
-      frame_of("rsu1", 1, std::numeric_limits<std::int64_t>::min()), kT0);
+  const FrameVerdict v =
+      gate4.on_frame(frame_of("rsu1", 1, std::numeric_limits<std::int64_t>::min()), kT0);
   EXPECT_EQ(v.rejection, FrameRejection::kStale);
-  EXPECT_EQ(gate4.on_frame(frame_of("rsu1", 2, std::numeric_limits<std::int64_t>::max()), kT0)
-                .rejection,
-            FrameRejection::kFuture);
+  EXPECT_EQ(
+      gate4.on_frame(frame_of("rsu1", 2, std::numeric_limits<std::int64_t>::max()), kT0).rejection,
+      FrameRejection::kFuture);
 }
 
 TEST(InputGate, RejectsRepeatedAndOldSequenceNumbers) {
   InputGate gate;
   ASSERT_TRUE(gate.on_frame(frame_of("rsu1", 17, kT0 - 200 * kMs), kT0).accepted());
   expect_frame_rejected(frame_of("rsu1", 17, kT0 - 100 * kMs), kT0, FrameRejection::kSequence,
-                        "frames_rejected_sequence", "sequence_number = 17, expected greater than 17",
-                        gate);
+                        "frames_rejected_sequence",
+                        "sequence_number = 17, expected greater than 17", gate);
   EXPECT_EQ(gate.on_frame(frame_of("rsu1", 16, kT0 - 50 * kMs), kT0).rejection,
             FrameRejection::kSequence);
   EXPECT_TRUE(gate.on_frame(frame_of("rsu1", 18, kT0), kT0).accepted());
@@ -148,21 +147,20 @@ TEST(InputGate, RejectsAnImpliedAgentSpeedAboveTheLimit) {
   InputGate gate;
   ASSERT_TRUE(gate.on_frame(frame_of("rsu1", 1, kT0 - 100 * kMs), kT0).accepted());
   // 100 m in 0.1 s.
-  expect_frame_rejected(frame_of("rsu1", 2, kT0, {100, 0, 2, 0, 0, 0}), kT0,
-                        FrameRejection::kSpeed, "frames_rejected_speed", "sensor_pose moved 100 m",
-                        gate);
+  expect_frame_rejected(frame_of("rsu1", 2, kT0, {100, 0, 2, 0, 0, 0}), kT0, FrameRejection::kSpeed,
+                        "frames_rejected_speed", "sensor_pose moved 100 m", gate);
   // A 2.5 m pose-noise jump is within the 3 m allowance; 3 m + 6.9 m in 0.1 s at 70 m/s
   // too; 3 m + 7.2 m is not.
-  EXPECT_TRUE(gate.on_frame(frame_of("rsu1", 3, kT0 + 100 * kMs, {2.5, 0, 2, 0, 0, 0}),
-                            kT0 + 100 * kMs)
-                  .accepted());
-  EXPECT_TRUE(gate.on_frame(frame_of("rsu1", 4, kT0 + 200 * kMs, {12.4, 0, 2, 0, 0, 0}),
-                            kT0 + 200 * kMs)
-                  .accepted());
-  EXPECT_EQ(gate.on_frame(frame_of("rsu1", 5, kT0 + 300 * kMs, {22.6, 0, 2, 0, 0, 0}),
-                          kT0 + 300 * kMs)
-                .rejection,
-            FrameRejection::kSpeed);
+  EXPECT_TRUE(
+      gate.on_frame(frame_of("rsu1", 3, kT0 + 100 * kMs, {2.5, 0, 2, 0, 0, 0}), kT0 + 100 * kMs)
+          .accepted());
+  EXPECT_TRUE(
+      gate.on_frame(frame_of("rsu1", 4, kT0 + 200 * kMs, {12.4, 0, 2, 0, 0, 0}), kT0 + 200 * kMs)
+          .accepted());
+  EXPECT_EQ(
+      gate.on_frame(frame_of("rsu1", 5, kT0 + 300 * kMs, {22.6, 0, 2, 0, 0, 0}), kT0 + 300 * kMs)
+          .rejection,
+      FrameRejection::kSpeed);
 }
 
 // One frame of rsu1 with a clean detection and `bad` at index 3.
@@ -211,8 +209,7 @@ TEST(InputGate, EveryDetectionRuleHasItsCounter) {
   add("detections_rejected_score", "score = 1.5", [](auto& d) { d.score = 1.5F; });
   add("detections_rejected_score", "score = -0.1", [](auto& d) { d.score = -0.1F; });
   add("detections_rejected_size", "box.width_m = 0.1", [](auto& d) { d.box.width_m = 0.1; });
-  add("detections_rejected_size", "box.height_m = -1.6",
-      [](auto& d) { d.box.height_m = -1.6; });
+  add("detections_rejected_size", "box.height_m = -1.6", [](auto& d) { d.box.height_m = -1.6; });
   add("detections_rejected_speed", "|velocity| = 80", [](auto& d) {
     d.has_velocity = true;
     d.vx_mps = 48.0;
@@ -248,9 +245,8 @@ TEST(InputGate, SensorRangeAppliesOnceDeclaredAndIsHorizontal) {
   const double pitch = std::numbers::pi / 3;
   InputGate tilted;
   ASSERT_TRUE(tilted.on_agent_info(info_of("rsu1", 50.0), kT0));
-  EXPECT_EQ(send_with_bad_detection(tilted, car(56, 0), {0, 0, 40, 0, pitch, 0})
-                .detections_rejected,
-            0U);
+  EXPECT_EQ(
+      send_with_bad_detection(tilted, car(56, 0), {0, 0, 40, 0, pitch, 0}).detections_rejected, 0U);
 
   InputGate level;
   ASSERT_TRUE(level.on_agent_info(info_of("rsu1", 50.0), kT0));
@@ -265,8 +261,7 @@ TEST(InputGate, SensorRangeAppliesOnceDeclaredAndIsHorizontal) {
 TEST(InputGate, RejectedFramesDoNotReplaceTheNewestOneAndNanNeverBecomesZero) {
   InputGate gate;
   ASSERT_TRUE(gate.on_frame(frame_of("rsu1", 1, kT0, {7, 8, 2, 0, 0, 0}), kT0).accepted());
-  (void)gate.on_frame(frame_of("rsu1", 2, kT0 + 100 * kMs, {kNan, 8, 2, 0, 0, 0}),
-                      kT0 + 100 * kMs);
+  (void)gate.on_frame(frame_of("rsu1", 2, kT0 + 100 * kMs, {kNan, 8, 2, 0, 0, 0}), kT0 + 100 * kMs);
   const auto frames = gate.active_frames(kT0 + 100 * kMs);
   ASSERT_EQ(frames.size(), 1U);
   EXPECT_EQ(frames[0].sensor_pose.x_m, 7.0);
@@ -309,8 +304,8 @@ TEST(InputGate, SequenceRestartWhileActiveIsRefusedUntilTheTimeout) {
   ASSERT_TRUE(gate.on_frame(frame_of("rsu1", 500, kT0), kT0).accepted());
   for (int k = 1; k <= 10; ++k) {
     const std::int64_t now = kT0 + k * 100 * kMs;
-    EXPECT_FALSE(gate.on_frame(frame_of("rsu1", static_cast<std::uint32_t>(k), now), now)
-                     .accepted());
+    EXPECT_FALSE(
+        gate.on_frame(frame_of("rsu1", static_cast<std::uint32_t>(k), now), now).accepted());
   }
   const std::int64_t now = kT0 + 1100 * kMs;
   EXPECT_TRUE(gate.on_frame(frame_of("rsu1", 11, now), now).accepted());
@@ -343,7 +338,8 @@ TEST(InputGateConfigTest, ValidateNamesTheKeyAndTheConstructorRefuses) {
   EXPECT_EQ(validate(c).value_or(""), "input_gate.max_age_s = 0, expected finite and > 0");
   c = {};
   c.max_size_m = 0.1;
-  EXPECT_EQ(validate(c).value_or(""), "input_gate.max_size_m = 0.1, expected finite and > min_size_m");
+  EXPECT_EQ(validate(c).value_or(""),
+            "input_gate.max_size_m = 0.1, expected finite and > min_size_m");
   c = {};
   c.max_speed_mps = kNan;
   EXPECT_EQ(validate(c).value_or(""), "input_gate.max_speed_mps = nan, expected finite and > 0");

@@ -2,6 +2,8 @@
 // chain sensor -> world -> ego (a pitched roadside sensor by hand), communication and
 // evaluation ranges, the oversize drop, latency compensation, determinism, counts and
 // the config's validate() and YAML round trip.
+#include "cooperrisk/fusion/late_fusion.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +15,6 @@
 
 #include "cooperrisk/core/config.hpp"
 #include "cooperrisk/fusion/bev_nms.hpp"
-#include "cooperrisk/fusion/late_fusion.hpp"
 #include "cooperrisk/geometry/bev_iou.hpp"
 #include "cooperrisk/geometry/transform.hpp"
 
@@ -183,7 +184,8 @@ TEST(LateFusion, PitchedSensorVelocityBecomesTheHorizontalWorldVelocity) {
   // points along its world yaw.
   const double yaw = 0.7;
   const Velocity2 along = velocity_to_world(std::cos(yaw), std::sin(yaw), rsu);
-  const msg::Box3 box = geometry::box_to_parent({5, 1, -2, 4, 2, 1.5, yaw}, geometry::to_transform(rsu));
+  const msg::Box3 box =
+      geometry::box_to_parent({5, 1, -2, 4, 2, 1.5, yaw}, geometry::to_transform(rsu));
   EXPECT_NEAR(std::atan2(along.vy_mps, along.vx_mps), box.yaw_rad, 1e-12);
   const Velocity2 level = velocity_to_world(2.0, 0.0, {0, 0, 0, 0, 0, kPi / 2});
   EXPECT_NEAR(level.vx_mps, 0.0, 1e-12);
@@ -195,9 +197,9 @@ TEST(LateFusion, CommunicationRangeExcludesAFarAgentButNeverTheEgo) {
   const msg::Pose3 far_agent{0, 50.5, 0, 0, 0, 0};
   SourceFrame own = frame("cav1", {80, 0, 0, 0, 0, 0}, {detection(car_at(-70, 0), 0.9F)});
   own.ego_own = true;  // deliberately far: the ego's own frame always counts
-  const std::vector<SourceFrame> frames{
-      own, frame("near", near_agent, {detection(car_at(20, 0), 0.9F)}),
-      frame("far", far_agent, {detection(car_at(-40, 0), 0.9F)})};
+  const std::vector<SourceFrame> frames{own,
+                                        frame("near", near_agent, {detection(car_at(20, 0), 0.9F)}),
+                                        frame("far", far_agent, {detection(car_at(-40, 0), 0.9F)})};
   const FusionResult r = fuse(FusionConfig{}, kEgo, frames, kTickNs);
   EXPECT_EQ(r.counts.agents_used, 2U);
   EXPECT_EQ(r.counts.agents_out_of_range, 1U);
@@ -212,8 +214,7 @@ TEST(LateFusion, EvaluationRangeCropsInTheEgoFrame) {
   const msg::Pose3 ego{0, 0, 0, 0, 0, kPi / 2};
   SourceFrame own = frame("cav1", ego,
                           {detection(car_at(70.3, 0), 0.9F),  // just inside the front bound
-                           detection(car_at(71.0, -20), 0.9F),
-                           detection(car_at(-39.0, -30), 0.9F),
+                           detection(car_at(71.0, -20), 0.9F), detection(car_at(-39.0, -30), 0.9F),
                            detection(car_at(-30.0, 40.5), 0.9F)});
   own.ego_own = true;
   const FusionResult r = fuse(FusionConfig{}, ego, std::vector<SourceFrame>{own}, kTickNs);
@@ -237,10 +238,10 @@ TEST(LateFusion, DropsLowScoresAndOversizeBoxes) {
   bus.length_m = 18.0;
   bus.width_m = 2.55;
   bus.height_m = 3.2;
-  const std::vector<SourceFrame> frames{frame(
-      "cav1", kEgo,
-      {detection(car_at(5, 0), 0.19F), detection(car_at(8, 0), 0.20F), detection(wall, 0.9F),
-       detection(wide, 0.9F), detection(tall, 0.9F), detection(bus, 0.9F)})};
+  const std::vector<SourceFrame> frames{
+      frame("cav1", kEgo,
+            {detection(car_at(5, 0), 0.19F), detection(car_at(8, 0), 0.20F), detection(wall, 0.9F),
+             detection(wide, 0.9F), detection(tall, 0.9F), detection(bus, 0.9F)})};
   const FusionResult r = fuse(FusionConfig{}, kEgo, frames, kTickNs);
   EXPECT_EQ(r.counts.below_score, 1U);
   EXPECT_EQ(r.counts.oversize, 3U);
@@ -393,7 +394,8 @@ TEST(LateFusion, NonFiniteInputsNeverReachTheOutput) {
   SourceFrame own = frame("cav1", kEgo, {nan_box, nan_score, nan_velocity}, kTickNs - 100 * kMs);
   own.ego_own = true;
   SourceFrame nan_pose = frame("cav2", {kNan, 0, 0, 0, 0, 0}, {detection(car_at(1, 1), 0.9F)});
-  const FusionResult r = fuse(FusionConfig{}, kEgo, std::vector<SourceFrame>{own, nan_pose}, kTickNs);
+  const FusionResult r =
+      fuse(FusionConfig{}, kEgo, std::vector<SourceFrame>{own, nan_pose}, kTickNs);
   EXPECT_TRUE(r.detections.empty());
   EXPECT_EQ(r.counts.below_score, 1U);
   EXPECT_EQ(r.counts.out_of_range, 2U);

@@ -1,5 +1,6 @@
 #include "cooperrisk/fusion/input_gate.hpp"
 
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -48,12 +49,17 @@ DetectionProblem problem(std::uint64_t GateCounters::*counter, const char* field
 }
 
 std::optional<DetectionProblem> first_nonfinite(const msg::Detection& d) {
-  const std::pair<const char*, double> fields[] = {
-      {"box.x_m", d.box.x_m},           {"box.y_m", d.box.y_m},
-      {"box.z_m", d.box.z_m},           {"box.length_m", d.box.length_m},
-      {"box.width_m", d.box.width_m},   {"box.height_m", d.box.height_m},
-      {"box.yaw_rad", d.box.yaw_rad},   {"score", static_cast<double>(d.score)},
-      {"vx_mps", d.vx_mps},             {"vy_mps", d.vy_mps}};
+  const std::array<std::pair<const char*, double>, 10> fields{
+      {{"box.x_m", d.box.x_m},
+       {"box.y_m", d.box.y_m},
+       {"box.z_m", d.box.z_m},
+       {"box.length_m", d.box.length_m},
+       {"box.width_m", d.box.width_m},
+       {"box.height_m", d.box.height_m},
+       {"box.yaw_rad", d.box.yaw_rad},
+       {"score", static_cast<double>(d.score)},
+       {"vx_mps", d.vx_mps},
+       {"vy_mps", d.vy_mps}}};
   for (const auto& [name, value] : fields) {
     if (!std::isfinite(value)) {
       return problem(&GateCounters::detections_rejected_nonfinite, name, value, "a finite number");
@@ -69,8 +75,8 @@ std::string size_range(const InputGateConfig& c) {
 }
 
 std::optional<DetectionProblem> bad_size(const InputGateConfig& c, const msg::Box3& b) {
-  const std::pair<const char*, double> sizes[] = {
-      {"box.length_m", b.length_m}, {"box.width_m", b.width_m}, {"box.height_m", b.height_m}};
+  const std::array<std::pair<const char*, double>, 3> sizes{
+      {{"box.length_m", b.length_m}, {"box.width_m", b.width_m}, {"box.height_m", b.height_m}}};
   for (const auto& [name, value] : sizes) {
     if (value < c.min_size_m || value > c.max_size_m) {
       return problem(&GateCounters::detections_rejected_size, name, value, size_range(c));
@@ -191,15 +197,14 @@ void InputGate::forget_history_if_timed_out(AgentState& agent, std::int64_t now_
 }
 
 std::optional<std::string> InputGate::check_frame(const AgentState& agent,
-                                                  const msg::DetectionFrame& f,
-                                                  std::int64_t now_ns,
+                                                  const msg::DetectionFrame& f, std::int64_t now_ns,
                                                   FrameRejection& why) const {
   std::ostringstream s;
   if (!finite_pose(f.sensor_pose)) {
     why = FrameRejection::kPose;
     const msg::Pose3& p = f.sensor_pose;
-    s << "sensor_pose = (" << p.x_m << ", " << p.y_m << ", " << p.z_m << ", " << p.roll_rad
-      << ", " << p.pitch_rad << ", " << p.yaw_rad << "), expected finite";
+    s << "sensor_pose = (" << p.x_m << ", " << p.y_m << ", " << p.z_m << ", " << p.roll_rad << ", "
+      << p.pitch_rad << ", " << p.yaw_rad << "), expected finite";
     return s.str();
   }
   const double age_s = seconds_from(f.capture_stamp_ns, now_ns);
@@ -230,8 +235,8 @@ std::optional<std::string> InputGate::check_frame(const AgentState& agent,
     if (excess > config_.max_speed_mps * dt) {
       why = FrameRejection::kSpeed;
       s << "sensor_pose moved " << jump << " m in " << dt << " s since the last accepted frame"
-        << ", expected at most max_speed_mps = " << config_.max_speed_mps
-        << " m/s (after a " << config_.pose_jump_allowance_m << " m allowance)";
+        << ", expected at most max_speed_mps = " << config_.max_speed_mps << " m/s (after a "
+        << config_.pose_jump_allowance_m << " m allowance)";
       return s.str();
     }
   }
@@ -241,8 +246,7 @@ std::optional<std::string> InputGate::check_frame(const AgentState& agent,
 void InputGate::accept(AgentState& agent, const msg::DetectionFrame& f, std::int64_t now_ns,
                        FrameVerdict& verdict) {
   AgentGateStatus& status = agent.status;
-  const DetectionRules rules{config_, status.sensor_range_m,
-                             geometry::to_transform(f.sensor_pose)};
+  const DetectionRules rules{config_, status.sensor_range_m, geometry::to_transform(f.sensor_pose)};
   SourceFrame out{f.agent_id, false, f.sensor_pose, f.capture_stamp_ns, {}};
   out.detections.reserve(f.detections.size());
   for (std::size_t i = 0; i < f.detections.size(); ++i) {
@@ -273,8 +277,9 @@ FrameVerdict InputGate::on_frame(const msg::DetectionFrame& frame, std::int64_t 
     ++refused_.frames_received;
     ++refused_.frames_rejected_agent_limit;
     verdict.rejection = FrameRejection::kAgentLimit;
-    verdict.problem = frame_prefix(frame) + "a new agent beyond max_agents = " +
-                      std::to_string(config_.max_agents) + "; frame dropped";
+    verdict.problem = frame_prefix(frame) +
+                      "a new agent beyond max_agents = " + std::to_string(config_.max_agents) +
+                      "; frame dropped";
     return verdict;
   }
   ++agent->status.counters.frames_received;

@@ -120,7 +120,7 @@ void collect(const FusionConfig& config, const FrameContext& ctx,
 }
 
 std::vector<FusedDetection> suppress_duplicates(const FusionConfig& config,
-                                                std::vector<FusedDetection>& candidates,
+                                                const std::vector<FusedDetection>& candidates,
                                                 FusionCounts& counts) {
   std::vector<msg::Box3> boxes;
   std::vector<float> scores;
@@ -134,7 +134,7 @@ std::vector<FusedDetection> suppress_duplicates(const FusionConfig& config,
   const std::vector<std::size_t> kept = bev_nms(boxes, scores, config.nms_iou_threshold);
   std::vector<FusedDetection> out;
   out.reserve(kept.size());
-  for (const std::size_t k : kept) out.push_back(std::move(candidates[k]));
+  for (const std::size_t k : kept) out.push_back(candidates[k]);
   counts.kept = out.size();
   counts.suppressed = candidates.size() - out.size();
   return out;

@@ -24,9 +24,9 @@ namespace cooperrisk::fusion {
 /// Indices of the boxes NMS keeps, in visiting order (descending score, ties by index).
 /// A box is suppressed when bev_iou(kept, box) > iou_threshold. Entries with a NaN
 /// score, a non-finite centre, yaw, length or width, or a negative length or width
-/// (boxes bev_iou refuses) are never kept and never suppress. Throws std::invalid_argument when the spans differ in size.
+/// (boxes bev_iou refuses) are never kept and never suppress. Throws std::invalid_argument when the
+/// spans differ in size.
 [[nodiscard]] std::vector<std::size_t> bev_nms(std::span<const msg::Box3> boxes,
-                                               std::span<const float> scores,
-                                               double iou_threshold);
+                                               std::span<const float> scores, double iou_threshold);
 
 }  // namespace cooperrisk::fusion

@@ -44,8 +44,8 @@ struct Velocity2 {
 /// Velocity of the object a world box describes at a stamp, when the caller knows it
 /// (the tracker: the confirmed track nearest the box at that stamp); nullopt = unknown.
 /// Asked only for detections of stale frames without a velocity of their own.
-using MotionLookup =
-    std::function<std::optional<Velocity2>(const msg::Box3& world_box, std::int64_t capture_stamp_ns)>;
+using MotionLookup = std::function<std::optional<Velocity2>(const msg::Box3& world_box,
+                                                            std::int64_t capture_stamp_ns)>;
 
 /// Where a fused detection's velocity came from.
 enum class VelocitySource : std::uint8_t {
