@@ -1,3 +1,11 @@
 # Fusion server tests; each part registers its own tests in its .cmake file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/fusion.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tracking.cmake)
+
+# The fusion node and the whole perception pipeline in one process (fusion_server/node).
+cooperrisk_add_gtest(fusion_pipeline_test SOURCES fusion_pipeline_test.cpp
+                     LIBRARIES cooperrisk_fusion_node cooperrisk_agent_node cooperrisk_world
+                               cooperrisk_metrics cooperrisk_geometry cooperrisk_core
+                     LABELS unit)
+target_compile_definitions(fusion_pipeline_test PRIVATE
+  COOPERRISK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")

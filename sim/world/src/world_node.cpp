@@ -45,6 +45,13 @@ void report_tick(msg::Status& status, std::uint64_t tick) {
   status.counters.push_back({kTickCounter, tick});
 }
 
+std::optional<std::uint64_t> reported_tick(const msg::Status& status) {
+  for (const msg::Counter& c : status.counters) {
+    if (c.name == kTickCounter) return c.value;
+  }
+  return std::nullopt;
+}
+
 WorldNode::WorldNode(bus::Bus& bus, WorldSource& source, WorldNodeConfig config)
     : bus_(bus),
       source_(source),
@@ -59,10 +66,8 @@ WorldNode::WorldNode(bus::Bus& bus, WorldSource& source, WorldNodeConfig config)
           std::string(msg::MessageTraits<msg::Status>::default_topic), bus::QoS::reliable(100),
           [this](const msg::Status& s, const bus::SampleInfo&) {
             if (!reported_.contains(s.node_name)) return;
-            for (const msg::Counter& c : s.counters) {
-              if (c.name == kTickCounter)
-                reported_[s.node_name] = std::max(reported_[s.node_name], c.value + 1);
-            }
+            if (const auto tick = reported_tick(s))
+              reported_[s.node_name] = std::max(reported_[s.node_name], *tick + 1);
           })),
       plan_sub_(bus.subscribe<msg::Plan>(std::string(msg::MessageTraits<msg::Plan>::default_topic),
                                          bus::QoS::reliable(),

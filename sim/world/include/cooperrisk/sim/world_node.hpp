@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,8 @@ struct WorldNodeConfig {
 
 /// Fills `status` as a lock-step report of tick `tick` (node_name must be set).
 void report_tick(msg::Status& status, std::uint64_t tick);
+/// The tick a Status reports (its "tick" counter), if it is a lock-step report.
+[[nodiscard]] std::optional<std::uint64_t> reported_tick(const msg::Status& status);
 
 struct WorldCounters {
   std::uint64_t ticks = 0;

@@ -1,0 +1,211 @@
+#pragma once
+// The perception pipeline in one process, for the fusion measurements: the world node,
+// the scenario's agents (LiDAR + detector + V2X link) and one or more fusion nodes on the
+// in-process bus, in lock-step (each fusion node waits for every agent's report, the world
+// for every node's). The same real nodes run across processes over DDS in the system
+// tests; here a run is deterministic and needs no network.
+//
+// Measurements per fusion node and ego, at every tick (GT = the world's ground truth at
+// the tick, all objects inside the ego's evaluation range but the ego, REFERENCE.md §4):
+// AP@0.5 of the fused detections (before tracking), and the mean centre error of the
+// fused detections matched to GT (greedy by score, BEV IoU >= 0.5 or, for the position
+// error, centre distance <= 2 m).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cooperrisk/agents/agent_node.hpp"
+#include "cooperrisk/bus/inproc_bus.hpp"
+#include "cooperrisk/core/config.hpp"
+#include "cooperrisk/eval/average_precision.hpp"
+#include "cooperrisk/fusion/fusion_node.hpp"
+#include "cooperrisk/geometry/bev_iou.hpp"
+#include "cooperrisk/geometry/transform.hpp"
+#include "cooperrisk/sim/world_node.hpp"
+
+namespace cooperrisk::fusion::test {
+
+struct PipelineSettings {
+  std::string scenario_file;  // deploy/scenarios/<name>.yaml
+  double duration_s = 10.0;
+  agents::DetectorKind detector = agents::DetectorKind::kModel;
+  agents::LinkConfig link;  // every agent's
+  std::vector<FusionNodeConfig> fusions;
+};
+
+struct ViewRecord {
+  msg::GroundTruth truth;                                 // the tick's ground truth
+  std::map<std::string, msg::DetectionFrame> detections;  // per ego, ego frame
+  std::map<std::string, msg::FusedObjects> objects;       // per ego
+};
+
+struct PipelineResult {
+  /// Per fusion node (by node_name): one record per tick.
+  std::map<std::string, std::vector<ViewRecord>> ticks;
+  /// Agents' shared frames and CAVs' own frames as they were published, by tick stamp.
+  std::map<std::int64_t, std::vector<msg::DetectionFrame>> own_frames;
+  std::map<std::int64_t, std::vector<msg::DetectionFrame>> shared_frames;
+  std::vector<std::string> agent_ids;
+  std::map<std::string, FusionNodeCounters> fusion_counters;
+  double wall_s = 0.0;
+};
+
+inline std::vector<msg::Box3> ground_truth_in_view(const msg::GroundTruth& truth,
+                                                   const std::string& ego_id,
+                                                   const msg::Pose3& ego_pose,
+                                                   const EvaluationRange& range) {
+  std::vector<msg::Box3> boxes;
+  for (const msg::GroundTruthObject& o : truth.objects) {
+    if (o.agent_id == ego_id) continue;
+    const msg::Box3 b = to_ego_frame(o.box, ego_pose);
+    if (b.x_m >= range.min_x_m && b.x_m <= range.max_x_m && b.y_m >= range.min_y_m &&
+        b.y_m <= range.max_y_m)
+      boxes.push_back(b);
+  }
+  return boxes;
+}
+
+inline PipelineResult run_pipeline(const PipelineSettings& settings) {
+  PipelineResult result;
+  auto scenario = config::load_file<sim::ScenarioConfig>(settings.scenario_file);
+  std::string error;
+  std::unique_ptr<sim::WorldSource> world = sim::make_generated_world(scenario, &error);
+  if (!world) throw std::runtime_error(error);
+  const auto site = sim::scenario_site(scenario, &error);
+  if (!site) throw std::runtime_error(error);
+
+  SystemClock clock;
+  bus::InProcessBus bus(clock);
+  std::vector<std::unique_ptr<agents::AgentNode>> agent_nodes;
+  for (const sim::AgentState& a : site->agents) {
+    agents::AgentNodeConfig c;
+    c.agent_id = a.agent_id;
+    c.scenario = settings.scenario_file;
+    c.detector = settings.detector;
+    c.link = settings.link;
+    agent_nodes.push_back(std::make_unique<agents::AgentNode>(bus, c, scenario));
+    result.agent_ids.push_back(a.agent_id);
+  }
+  std::vector<std::unique_ptr<FusionNode>> fusion_nodes;
+  sim::WorldNodeConfig world_config;
+  world_config.lock_step_nodes = result.agent_ids;
+  for (FusionNodeConfig f : settings.fusions) {
+    f.wait_for = result.agent_ids;
+    world_config.lock_step_nodes.push_back(f.node_name);
+    fusion_nodes.push_back(std::make_unique<FusionNode>(bus, f));
+  }
+
+  // Collectors: every message of interest, filed under its tick.
+  msg::GroundTruth current;
+  std::vector<bus::Subscription<msg::DetectionFrame>> detection_subs;
+  std::vector<bus::Subscription<msg::FusedObjects>> object_subs;
+  std::map<std::string, ViewRecord> open;  // per fusion node: this tick's record
+  for (const FusionNodeConfig& f : settings.fusions) {
+    const std::string name = f.node_name;
+    detection_subs.push_back(bus.subscribe<msg::DetectionFrame>(
+        f.fused_detections_topic, bus::QoS::reliable(100),
+        [&open, name](const msg::DetectionFrame& d, const bus::SampleInfo&) {
+          open[name].detections[d.agent_id] = d;
+        }));
+    object_subs.push_back(bus.subscribe<msg::FusedObjects>(
+        f.fused_objects_topic, bus::QoS::reliable(100),
+        [&open, name](const msg::FusedObjects& o, const bus::SampleInfo&) {
+          open[name].objects[o.ego_id] = o;
+        }));
+  }
+  auto own_sub =
+      bus.subscribe<msg::DetectionFrame>("v2x/ego_detections", bus::QoS::reliable(100),
+                                         [&](const msg::DetectionFrame& d, const bus::SampleInfo&) {
+                                           result.own_frames[current.stamp_ns].push_back(d);
+                                         });
+  auto shared_sub =
+      bus.subscribe<msg::DetectionFrame>("v2x/detections", bus::QoS::reliable(100),
+                                         [&](const msg::DetectionFrame& d, const bus::SampleInfo&) {
+                                           result.shared_frames[current.stamp_ns].push_back(d);
+                                         });
+  auto truth_sub = bus.subscribe<msg::GroundTruth>(
+      "v2x/ground_truth", bus::QoS::reliable(10),
+      [&](const msg::GroundTruth& g, const bus::SampleInfo&) { current = g; });
+
+  sim::WorldNode world_node(bus, *world, world_config);
+  const auto started = std::chrono::steady_clock::now();
+  const int ticks = static_cast<int>(std::lround(settings.duration_s * world_config.rate_hz));
+  for (int k = 0; k < ticks; ++k) {
+    world_node.publish_next_tick();
+    bus.spin_until_idle();
+    if (!world_node.peers_caught_up()) throw std::runtime_error("lock-step broken");
+    for (auto& [name, record] : open) {
+      record.truth = current;
+      result.ticks[name].push_back(std::move(record));
+    }
+    open.clear();
+  }
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  for (std::size_t i = 0; i < fusion_nodes.size(); ++i) {
+    result.fusion_counters[settings.fusions[i].node_name] = fusion_nodes[i]->counters();
+  }
+  return result;
+}
+
+struct ViewScore {
+  eval::ApResult ap;
+  double mean_position_error_m = 0.0;  // fused detections within 2 m of a GT box
+  std::size_t position_matches = 0;
+  std::size_t views = 0;
+};
+
+/// AP@0.5 and centre error of one fusion node's fused detections over a run, all egos.
+inline ViewScore score_detections(const std::vector<ViewRecord>& ticks,
+                                  const EvaluationRange& range, std::size_t skip_ticks = 0) {
+  ViewScore score;
+  std::vector<eval::ApFrame> frames;
+  double error_sum = 0.0;
+  for (std::size_t k = skip_ticks; k < ticks.size(); ++k) {
+    const ViewRecord& r = ticks[k];
+    for (const auto& [ego, frame] : r.detections) {
+      eval::ApFrame f;
+      f.detections = frame.detections;
+      f.ground_truth = ground_truth_in_view(r.truth, ego, frame.sensor_pose, range);
+      // Centre error: greedy by score, each GT box used once, within 2 m.
+      std::vector<bool> used(f.ground_truth.size(), false);
+      for (const msg::Detection& d : f.detections) {
+        double best = 2.0;
+        std::size_t best_i = f.ground_truth.size();
+        for (std::size_t i = 0; i < f.ground_truth.size(); ++i) {
+          const double dist =
+              std::hypot(d.box.x_m - f.ground_truth[i].x_m, d.box.y_m - f.ground_truth[i].y_m);
+          if (!used[i] && dist <= best) {
+            best = dist;
+            best_i = i;
+          }
+        }
+        if (best_i < f.ground_truth.size()) {
+          used[best_i] = true;
+          error_sum += best;
+          ++score.position_matches;
+        }
+      }
+      frames.push_back(std::move(f));
+      ++score.views;
+    }
+  }
+  score.ap = eval::average_precision(frames);
+  if (score.position_matches > 0) score.mean_position_error_m = error_sum / score.position_matches;
+  return score;
+}
+
+inline FusionNodeConfig fusion_named(const std::string& name, PerceptionMode mode) {
+  FusionNodeConfig c;
+  c.node_name = name;
+  c.mode = mode;
+  c.fused_objects_topic = name + "/fused_objects";
+  c.fused_detections_topic = name + "/fused_detections";
+  return c;
+}
+
+}  // namespace cooperrisk::fusion::test
