@@ -26,3 +26,13 @@ cooperrisk_tracking_gtest(tracker_filter_test
                           LIBRARIES cooperrisk_tracking Eigen3::Eigen)
 cooperrisk_tracking_gtest(tracker_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/tracker_test.cpp
                           LIBRARIES cooperrisk_tracking)
+
+if(COOPERRISK_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(cooperrisk_tracking_bench ${PROJECT_SOURCE_DIR}/tests/bench/tracking_bench.cpp)
+  target_link_libraries(cooperrisk_tracking_bench PRIVATE cooperrisk_tracking cooperrisk_assignment
+                        benchmark::benchmark cooperrisk_warnings)
+  # Smoke run in the suite; the numbers come from running it by hand (tracking README).
+  add_test(NAME bench_tracking_smoke COMMAND cooperrisk_tracking_bench --benchmark_min_time=0.01)
+  set_tests_properties(bench_tracking_smoke PROPERTIES LABELS unit)
+endif()

@@ -119,6 +119,53 @@ std::vector<int> shortest_augmenting_paths(const Working& w) {
   return col_row;
 }
 
+// Union-find over rows (0..n-1) and columns (n..n+m-1) joined by allowed pairs. Pairs
+// never cross components, so each component is an independent problem; in a gated
+// tracker most are 1 x 1, which turns O(n^3) into nearly O(n m).
+class Components {
+ public:
+  explicit Components(std::size_t size) : parent_(size) {
+    for (std::size_t i = 0; i < size; ++i) parent_[i] = i;
+  }
+  std::size_t find(std::size_t i) {
+    while (parent_[i] != i) {
+      parent_[i] = parent_[parent_[i]];
+      i = parent_[i];
+    }
+    return i;
+  }
+  void join(std::size_t a, std::size_t b) { parent_[find(a)] = find(b); }
+
+ private:
+  std::vector<std::size_t> parent_;
+};
+
+// Solves the sub-problem on `rows` x `cols` (indices into the full matrix) into `out`.
+void solve_component(std::span<const double> costs, std::size_t cols_total, double max_cost,
+                     const std::vector<std::size_t>& rows, const std::vector<std::size_t>& cols,
+                     Assignment& out) {
+  std::vector<double> sub(rows.size() * cols.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      sub[r * cols.size() + c] = costs[rows[r] * cols_total + cols[c]];
+    }
+  }
+  const Working w = make_working(sub, rows.size(), cols.size(), max_cost);
+  if (!w.any_allowed) return;
+  const std::vector<int> col_row = shortest_augmenting_paths(w);
+  for (std::size_t wc = 0; wc < w.cols; ++wc) {
+    if (col_row[wc] < 0) continue;
+    const auto wr = static_cast<std::size_t>(col_row[wc]);
+    if (w.allowed[wr * w.cols + wc] == 0) continue;  // a forbidden pair: left unassigned
+    const std::size_t r = rows[w.transposed ? wc : wr];
+    const std::size_t c = cols[w.transposed ? wr : wc];
+    out.row_to_col[r] = static_cast<int>(c);
+    out.col_to_row[c] = static_cast<int>(r);
+    out.total_cost += costs[r * cols_total + c];
+    ++out.pairs;
+  }
+}
+
 }  // namespace
 
 Assignment solve(std::span<const double> costs, std::size_t rows, std::size_t cols,
@@ -134,19 +181,20 @@ Assignment solve(std::span<const double> costs, std::size_t rows, std::size_t co
   out.col_to_row.assign(cols, -1);
   if (rows == 0 || cols == 0) return out;
 
-  const Working w = make_working(costs, rows, cols, max_cost);
-  if (!w.any_allowed) return out;
-  const std::vector<int> col_row = shortest_augmenting_paths(w);
-  for (std::size_t wc = 0; wc < w.cols; ++wc) {
-    if (col_row[wc] < 0) continue;
-    const auto wr = static_cast<std::size_t>(col_row[wc]);
-    if (w.allowed[wr * w.cols + wc] == 0) continue;  // a forbidden pair: left unassigned
-    const std::size_t r = w.transposed ? wc : wr;
-    const std::size_t c = w.transposed ? wr : wc;
-    out.row_to_col[r] = static_cast<int>(c);
-    out.col_to_row[c] = static_cast<int>(r);
-    out.total_cost += costs[r * cols + c];
-    ++out.pairs;
+  Components components(rows + cols);
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < cols; ++c) {
+      if (is_allowed(costs[r * cols + c], max_cost)) components.join(r, rows + c);
+    }
+  }
+  // Members of each component in index order, keyed by the component's root.
+  std::vector<std::vector<std::size_t>> comp_rows(rows + cols);
+  std::vector<std::vector<std::size_t>> comp_cols(rows + cols);
+  for (std::size_t r = 0; r < rows; ++r) comp_rows[components.find(r)].push_back(r);
+  for (std::size_t c = 0; c < cols; ++c) comp_cols[components.find(rows + c)].push_back(c);
+  for (std::size_t root = 0; root < rows + cols; ++root) {
+    if (comp_rows[root].empty() || comp_cols[root].empty()) continue;  // nothing allowed
+    solve_component(costs, cols, max_cost, comp_rows[root], comp_cols[root], out);
   }
   return out;
 }

@@ -15,9 +15,11 @@
 // computed from the finite costs that is larger than any possible saving, so the
 // optimum never trades a pair for a cheaper total.
 //
-// Algorithm: shortest augmenting paths with dual potentials (the Hungarian method
-// in its Jonker-Volgenant / Dijkstra form), O(k^2 K) for k = min(n, m), K = max(n, m);
-// ~80 us for 100 x 100 (BM_Assignment100 in tests/bench/tracking_bench.cpp).
+// Algorithm: the allowed pairs are split into connected components (independent
+// problems; a gated tracker's are mostly 1 x 1), each solved by shortest augmenting
+// paths with dual potentials (the Hungarian method in its Jonker-Volgenant / Dijkstra
+// form), O(k^2 K) for k = min(n, m), K = max(n, m). About 0.3 ms for a dense 100 x 100
+// (BM_Assignment100Dense in tests/bench/tracking_bench.cpp; README).
 // Threading: a pure function, safe from any thread.
 
 #include <cstddef>
