@@ -9,3 +9,5 @@ cooperrisk_add_gtest(fusion_pipeline_test SOURCES fusion_pipeline_test.cpp
                      LABELS unit)
 target_compile_definitions(fusion_pipeline_test PRIVATE
   COOPERRISK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+cooperrisk_add_gtest(fusion_node_test SOURCES fusion_node_test.cpp
+                     LIBRARIES cooperrisk_fusion_node cooperrisk_world cooperrisk_core LABELS unit)

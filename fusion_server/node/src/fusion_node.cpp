@@ -53,6 +53,9 @@ std::optional<std::string> validate(const FusionNodeConfig& config) {
     return "wait_timeout_s = " + std::to_string(config.wait_timeout_s) +
            ", expected a finite number > 0";
   }
+  if (!(config.clock_slack_s >= 0.0 && config.clock_slack_s <= 10.0)) {
+    return "clock_slack_s = " + std::to_string(config.clock_slack_s) + ", expected in [0, 10] s";
+  }
   if (auto e = validate(config.fusion)) return prefixed("fusion", e);
   if (auto e = validate(config.gate)) return prefixed("gate", e);
   if (auto e = validate(config.tracker)) return prefixed("tracker", e);
@@ -127,6 +130,10 @@ FusionNode::FusionNode(bus::Bus& bus, const FusionNodeConfig& config)
           "v2x/status", bus::QoS::reliable(),
           [this](const msg::Status& s, const bus::SampleInfo&) { on_status(s); })) {}
 
+std::int64_t FusionNode::arrival_now_ns() const {
+  return now_ns_ + static_cast<std::int64_t>(std::llround(config_.clock_slack_s * 1e9));
+}
+
 const Tracker* FusionNode::tracker(std::string_view ego_id) const {
   const auto it = views_.find(ego_id);
   return it == views_.end() || !it->second.tracker ? nullptr : &*it->second.tracker;
@@ -143,7 +150,8 @@ FusionNode::EgoView& FusionNode::view_of(const std::string& ego_id) {
 void FusionNode::on_frame(const msg::DetectionFrame& frame, bool ego_stream) {
   ++counters_.frames_received;
   ++(ego_stream ? ego_received_ : shared_received_)[frame.agent_id];
-  const FrameVerdict verdict = (ego_stream ? ego_gate_ : shared_gate_).on_frame(frame, now_ns_);
+  const FrameVerdict verdict =
+      (ego_stream ? ego_gate_ : shared_gate_).on_frame(frame, arrival_now_ns());
   if (!verdict.accepted()) ++counters_.frames_rejected;
   if (!verdict.problem.empty() && tick_problem_.empty()) tick_problem_ = verdict.problem;
   fuse_pending_if_ready();
@@ -367,6 +375,11 @@ void FusionNode::publish_status(std::int64_t stamp_ns, std::uint64_t tick, doubl
                 {"ego_frame_missing", counters_.ego_frame_missing},
                 {"frames_received", counters_.frames_received},
                 {"frames_rejected", counters_.frames_rejected}};
+  // Samples the bus's validation dropped before they reached us (malformed or
+  // non-finite: the agent is not known, so they are counted per topic).
+  s.counters.push_back({"bus_rejected.v2x/detections", shared_sub_.status().rejected});
+  s.counters.push_back({"bus_rejected.v2x/ego_detections", ego_sub_.status().rejected});
+  s.counters.push_back({"bus_rejected.v2x/agent_info", info_sub_.status().rejected});
   for (const auto& [gate, stream] :
        {std::pair{&shared_gate_, "shared"}, std::pair{&ego_gate_, "ego"}}) {
     for (const AgentGateStatus* a : gate->agents()) {

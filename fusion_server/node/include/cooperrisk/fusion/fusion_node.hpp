@@ -21,8 +21,10 @@
 // ground (z = 0 in our worlds): for a roof LiDAR above the rear-axle origin, the body
 // frame. Its world pose goes out as FusedObjects::ego_pose.
 //
-// Time: the fusion clock is the data clock (ground-truth stamps); the input gate's
-// "now" is the latest tick's stamp, so ages and timeouts are in sim time.
+// Time: the fusion clock is the data clock (ground-truth stamps). A frame is vetted on
+// arrival against the latest tick's stamp + clock_slack_s (the world may already be one
+// tick further than the ticks we have seen); at a fusion tick the agents heard within
+// the gate's timeout of the tick's stamp are fused. Ages and timeouts are in sim time.
 // Determinism in lock-step runs: with `wait_for` listing the agents, tick k is fused
 // only once each of them has reported tick k on v2x/status AND every frame it reported
 // (its cumulative frames_shared and ego_frames counters) has arrived; a wall-clock
@@ -67,6 +69,10 @@ struct FusionNodeConfig {
   std::vector<std::string> wait_for;
   /// Wall-clock wait for those reports before fusing anyway [s].
   double wait_timeout_s = 2.0;
+  /// How far the world's clock may be ahead of the latest tick this node has seen [s]:
+  /// one tick at 10 Hz, because an agent may publish its frame of tick k before tick
+  /// k reaches us. Frames are vetted against the latest tick + this.
+  double clock_slack_s = 0.1;
   /// Output topics; change them to run several fusion servers side by side (e.g. v2x
   /// and single for a comparison on the same agents).
   std::string fused_objects_topic = "v2x/fused_objects";
@@ -82,6 +88,8 @@ struct FusionNodeConfig {
     v("egos", egos, "ego CAVs to fuse for; empty = every CAV that sends its own frames");
     v("wait_for", wait_for, "agents whose tick reports each tick waits for (lock-step)");
     v("wait_timeout_s", wait_timeout_s, "wall-clock wait for those reports [s]");
+    v("clock_slack_s", clock_slack_s,
+      "how far the world's clock may be ahead of the latest tick seen (one tick) [s]");
     v("fused_objects_topic", fused_objects_topic, "topic of the tracked views (FusedObjects)");
     v("fused_detections_topic", fused_detections_topic,
       "topic of the fused detections before tracking (DetectionFrame per ego)");
@@ -142,6 +150,8 @@ class FusionNode {
   bool fuse_truth_view(const std::string& ego_id, const msg::GroundTruth& truth, EgoView& view);
   void publish_status(std::int64_t stamp_ns, std::uint64_t tick, double fuse_s);
   EgoView& view_of(const std::string& ego_id);
+  /// The gate's clock for arriving samples: the latest tick + clock_slack_s.
+  [[nodiscard]] std::int64_t arrival_now_ns() const;
 
   bus::Bus& bus_;
   FusionNodeConfig config_;
