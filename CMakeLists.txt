@@ -35,6 +35,7 @@ add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(agents)
 add_subdirectory(fusion_server)
+add_subdirectory(risk_service)
 add_subdirectory(eval)
 add_subdirectory(tools)
 

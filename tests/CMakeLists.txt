@@ -17,6 +17,7 @@ add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(agents)
 add_subdirectory(fusion)
+add_subdirectory(risk)
 add_subdirectory(eval)
 
 cooperrisk_add_gtest(msg_validate_test SOURCES msg/validate_test.cpp

@@ -1,0 +1,3 @@
+# Risk service: prediction (prediction/), the risk field and maps (risk/), the node.
+add_subdirectory(prediction)
+add_subdirectory(risk)

@@ -1,0 +1,1 @@
+# Predictors (cooperrisk_prediction): filled in by its first code.

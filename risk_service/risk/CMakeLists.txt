@@ -1,0 +1,1 @@
+# Risk field and maps (cooperrisk_risk): filled in by its first code.

@@ -1,0 +1,1 @@
+# Prediction tests (risk_service/prediction). Included from tests/risk/CMakeLists.txt.
