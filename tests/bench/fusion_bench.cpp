@@ -17,6 +17,7 @@
 #include "cooperrisk/fusion/bev_nms.hpp"
 #include "cooperrisk/fusion/input_gate.hpp"
 #include "cooperrisk/fusion/late_fusion.hpp"
+#include "cooperrisk/fusion/tracker.hpp"
 #include "cooperrisk/geometry/bev_iou.hpp"
 #include "cooperrisk/geometry/transform.hpp"
 
@@ -291,6 +292,47 @@ void BM_GateAndFuseTick(benchmark::State& state) {
   state.counters["agents"] = static_cast<double>(r.counts.agents_used);
 }
 BENCHMARK(BM_GateAndFuseTick)->Unit(benchmark::kMicrosecond);
+
+// The fusion server's whole per-ego tick as the node runs it (issue target: <= 2 ms):
+// four frames through the gate, fusion with the tracker as the motion lookup, the
+// tracker update, and the confirmed tracks with their histories. The scene is the same
+// every tick (objects do not move), so after the first ticks every track is confirmed
+// and associated: the steady state of ~130 tracks.
+void BM_GateFuseAndTrackTick(benchmark::State& state) {
+  const Scene& s = scene();
+  std::vector<msg::DetectionFrame> frames = wire_frames();
+  InputGate gate;
+  Tracker tracker(TrackerConfig{});
+  const MotionLookup lookup = [&tracker](const msg::Box3& box, std::int64_t stamp_ns)
+      -> std::optional<Velocity2> {
+    const auto v = tracker.velocity_at(box, stamp_ns);
+    if (!v) return std::nullopt;
+    return Velocity2{v->vx_mps, v->vy_mps};
+  };
+  std::int64_t tick = kTickNs;
+  std::vector<TrackInput> inputs;
+  std::size_t confirmed = 0;
+  for (auto _ : state) {
+    for (std::size_t a = 0; a < frames.size(); ++a) {
+      ++frames[a].sequence_number;
+      frames[a].capture_stamp_ns = tick - kAgents[a].age_ns;
+      (void)gate.on_frame(frames[a], tick);
+    }
+    const std::vector<SourceFrame> active = gate.active_frames(tick, "cav1");
+    const FusionResult r = fuse(FusionConfig{}, s.ego, active, tick, lookup);
+    inputs.clear();
+    for (const FusedDetection& d : r.detections) {
+      inputs.push_back({d.object_class, d.score, d.box_world, false, 0.0, 0.0});
+    }
+    (void)tracker.update(tick, inputs);
+    const std::vector<Track> tracks = tracker.confirmed_tracks();
+    confirmed = tracks.size();
+    benchmark::DoNotOptimize(tracks.data());
+    tick += 100 * kMs;
+  }
+  state.counters["tracks"] = static_cast<double>(confirmed);
+}
+BENCHMARK(BM_GateFuseAndTrackTick)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace cooperrisk::fusion

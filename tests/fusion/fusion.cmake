@@ -12,7 +12,8 @@ cooperrisk_add_gtest(fusion_input_gate_test
 if(COOPERRISK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(cooperrisk_fusion_bench ${PROJECT_SOURCE_DIR}/tests/bench/fusion_bench.cpp)
-  target_link_libraries(cooperrisk_fusion_bench PRIVATE cooperrisk_fusion cooperrisk_geometry
+  target_link_libraries(cooperrisk_fusion_bench PRIVATE cooperrisk_fusion cooperrisk_tracking
+                        cooperrisk_geometry
                         benchmark::benchmark cooperrisk_warnings)
   # Smoke run in the suite (the numbers come from running it by hand; fusion_server/fusion/README.md).
   add_test(NAME bench_fusion_smoke COMMAND cooperrisk_fusion_bench --benchmark_min_time=0.01)
