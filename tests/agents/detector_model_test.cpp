@@ -44,8 +44,39 @@ std::vector<VisibleObject> ring_of_cars(std::size_t count, double range_m, std::
   return v;
 }
 
-DetectorModelConfig no_false_positives() {
+// The mechanics tests use this fixed config, not the calibrated defaults (which move
+// when the calibration is redone): the first-guess values of the model's design, with
+// every term of every formula non-zero.
+DetectorModelConfig reference_config() {
   DetectorModelConfig c;
+  c.detection = {3, 8.0, 3.0, 0.01, 0.5, 0.98, false};
+  c.box.center_base_m = 0.05;
+  c.box.center_per_m = 0.003;
+  c.box.center_sparsity_m = 0.5;
+  c.box.vertical_ratio = 0.5;
+  c.box.occluded_factor = 1.5;
+  c.box.heading_base_deg = 2.0;
+  c.box.heading_sparsity_deg = 15.0;
+  c.box.heading_flip_probability = 0.03;
+  c.box.size_base_rel = 0.03;
+  c.box.size_sparsity_rel = 0.3;
+  c.class_confusion_probability = 0.02;
+  c.score = {15.0, 1.5, 0.2, 0.95, 0.05};
+  FalsePositiveConfig& f = c.false_positives;
+  f.rate_per_frame = 0.3;
+  f.min_range_m = 3.0;
+  f.max_range_m = 50.0;
+  f.car = {0.5, 4.5, 1.8, 1.5};
+  f.pedestrian = {0.3, 0.6, 0.6, 1.7};
+  f.cyclist = {0.2, 1.8, 0.6, 1.6};
+  f.size_rel_stddev = 0.15;
+  f.score_mean = 0.3;
+  f.score_stddev = 0.1;
+  return c;
+}
+
+DetectorModelConfig no_false_positives() {
+  DetectorModelConfig c = reference_config();
   c.false_positives.rate_per_frame = 0.0;
   return c;
 }
@@ -159,13 +190,14 @@ TEST(DetectorModelTest, BoxNoiseAtAGivenRangeHasTheConfiguredSigma) {
       EXPECT_NEAR(m.stddev, sigma, stddev_tolerance(sigma, kN)) << "range " << range_m;
     }
   }
-  // Hand-computed at the defaults: sqrt(0.05^2 + (0.003 * 40)^2 + (0.5 / sqrt(50))^2).
-  EXPECT_NEAR(center_stddev_m(BoxNoiseConfig{}, 50, 40.0, false), std::sqrt(0.0219), 1e-12);
-  EXPECT_NEAR(center_stddev_m(BoxNoiseConfig{}, 50, 40.0, true), 1.5 * std::sqrt(0.0219), 1e-12);
-  EXPECT_LT(center_stddev_m(BoxNoiseConfig{}, 50, 10.0, false),
-            center_stddev_m(BoxNoiseConfig{}, 50, 60.0, false));
-  EXPECT_LT(center_stddev_m(BoxNoiseConfig{}, 400, 40.0, false),
-            center_stddev_m(BoxNoiseConfig{}, 20, 40.0, false));
+  // Hand-computed at the reference: sqrt(0.05^2 + (0.003 * 40)^2 + (0.5 / sqrt(50))^2).
+  const BoxNoiseConfig ref = reference_config().box;
+  EXPECT_NEAR(center_stddev_m(ref, 50, 40.0, false), std::sqrt(0.0219), 1e-12);
+  EXPECT_NEAR(center_stddev_m(ref, 50, 40.0, true), 1.5 * std::sqrt(0.0219), 1e-12);
+  EXPECT_LT(center_stddev_m(ref, 50, 10.0, false),
+            center_stddev_m(ref, 50, 60.0, false));
+  EXPECT_LT(center_stddev_m(ref, 400, 40.0, false),
+            center_stddev_m(ref, 20, 40.0, false));
 }
 
 TEST(DetectorModelTest, HeadingFlipsAtTheConfiguredRate) {
@@ -187,7 +219,7 @@ TEST(DetectorModelTest, HeadingFlipsAtTheConfiguredRate) {
 }
 
 TEST(DetectorModelTest, FalsePositiveRateAndPlacementMatchTheConfig) {
-  DetectorModelConfig c;
+  DetectorModelConfig c = reference_config();
   c.false_positives.rate_per_frame = 0.8;
   DetectorErrorModel model(c);
   const FalsePositiveConfig& f = c.false_positives;
@@ -239,7 +271,7 @@ TEST(DetectorModelTest, FalsePositiveRateAndPlacementMatchTheConfig) {
 }
 
 TEST(DetectorModelTest, TiltedRoadsideSensorStillPutsFalsePositivesOnTheGround) {
-  DetectorModelConfig c;
+  DetectorModelConfig c = reference_config();
   c.false_positives.rate_per_frame = 5.0;
   c.false_positives.sensor_height_m = 5.0;
   c.false_positives.sensor_pitch_deg = 6.0;
@@ -384,6 +416,11 @@ TEST(DetectorModelTest, BadObjectsAreSkippedCountedAndDrawNothing) {
 
 TEST(DetectorModelConfigTest, ValidateNamesTheKeyAndYamlLoads) {
   EXPECT_EQ(validate(DetectorModelConfig{}), std::nullopt);
+  EXPECT_EQ(validate(DetectorModelConfig::roadside()), std::nullopt);
+  // The roadside preset puts its false positives on the ground under the 5 m, 6 deg
+  // mast of sim::roadside_lidar_config().
+  EXPECT_EQ(DetectorModelConfig::roadside().false_positives.sensor_height_m, 5.0);
+  EXPECT_EQ(DetectorModelConfig::roadside().false_positives.sensor_pitch_deg, 6.0);
   EXPECT_EQ(validate(DetectorModelConfig::perfect()), std::nullopt);
   DetectorModelConfig c;
   c.box.occluded_factor = 0.5;
@@ -394,7 +431,7 @@ TEST(DetectorModelConfigTest, ValidateNamesTheKeyAndYamlLoads) {
   c.false_positives.max_range_m = 2.0;
   EXPECT_NE(validate(c).value_or("").find("false_positives.max_range_m"), std::string::npos);
   c = DetectorModelConfig{};
-  c.score.max = 0.1;
+  c.score.max = 0.05;  // below score.min
   EXPECT_NE(validate(c).value_or("").find("score.max"), std::string::npos);
   c = DetectorModelConfig{};
   c.false_positives.pedestrian.height_m = 0.0;

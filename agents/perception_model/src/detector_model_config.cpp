@@ -145,6 +145,42 @@ DetectorModelConfig DetectorModelConfig::perfect() {
   return c;
 }
 
+// Fitted on the 434 roadside-unit scans of cooperrisk_detector_calibration (README).
+DetectorModelConfig DetectorModelConfig::roadside() {
+  DetectorModelConfig c;
+  DetectionProbabilityConfig& d = c.detection;
+  d.points_at_half = 4.45;
+  d.slope_per_log_points = 3.47;
+  d.range_logit_per_m = 0.0;
+  d.occluded_logit = 2.34;
+  d.max_probability = 0.991;
+  BoxNoiseConfig& b = c.box;
+  b.center_base_m = 0.111;
+  b.center_per_m = 0.00175;
+  b.vertical_ratio = 0.39;
+  b.occluded_factor = 1.91;
+  b.heading_base_deg = 0.21;
+  b.heading_sparsity_deg = 4.39;
+  b.heading_flip_probability = 0.42;
+  b.size_base_rel = 0.027;
+  b.size_sparsity_rel = 0.223;
+  c.class_confusion_probability = 0.048;
+  c.score = {45.6, 2.48, 0.154, 0.975, 0.096};
+  FalsePositiveConfig& f = c.false_positives;
+  f.rate_per_frame = 2.64;
+  f.min_range_m = 25.6;
+  f.max_range_m = 61.3;
+  f.sensor_height_m = 5.0;
+  f.sensor_pitch_deg = 6.0;
+  f.car = {0.62, 5.37, 2.00, 1.82};
+  f.pedestrian = {0.37, 0.67, 0.71, 1.45};
+  f.cyclist = {0.01, 2.15, 0.73, 2.04};
+  f.size_rel_stddev = 0.24;
+  f.score_mean = 0.19;
+  f.score_stddev = 0.11;
+  return c;
+}
+
 std::optional<std::string> validate(const DetectorModelConfig& c) {
   if (auto e = check_detection(c.detection)) return e;
   if (auto e = check_box(c.box)) return e;

@@ -1,9 +1,10 @@
 #pragma once
 // Configuration of the detector error model (DetectorErrorModel, detector_model.hpp):
-// a statistical stand-in for the PCL LiDAR detector in large sweeps. Every default is a
-// documented first guess for a clustering detector on a 64-channel roof LiDAR; they are
-// to be calibrated against the PCL detector on the shipped scenarios (README). Each
-// field's comment gives its allowed range, which validate() enforces.
+// a statistical stand-in for the PCL LiDAR detector in large sweeps. The defaults are
+// fitted to the PCL detector (agents/perception, default config, with the static map)
+// on the CAV roof LiDAR of the shipped generated scenarios; roadside() holds the values
+// fitted on the roadside units. Procedure, command and standard errors: README,
+// "Calibration". Each field's comment gives its allowed range, which validate() enforces.
 //
 // Notation: n = LiDAR points on the object, r = horizontal range of the box centre from
 // the sensor [m], occ = 1 if the object is flagged occluded else 0.
@@ -22,17 +23,17 @@ namespace cooperrisk::agents {
 /// or p = 1 for every object with n >= min_points when detect_all is set.
 struct DetectionProbabilityConfig {
   /// Objects with fewer points are never detected (a cluster needs points), >= 0.
-  std::uint32_t min_points = 3;
+  std::uint32_t min_points = 5;
   /// Points at which the logistic term is 1/2 (without range and occlusion), > 0.
-  double points_at_half = 8.0;
+  double points_at_half = 0.99;
   /// Steepness in ln(n), >= 0: 3 takes p from 11 % at n50/2 to 89 % at 2 n50.
-  double slope_per_log_points = 3.0;
+  double slope_per_log_points = 1.78;
   /// Logit lost per metre of range beyond what the point count already says, >= 0.
-  double range_logit_per_m = 0.01;
+  double range_logit_per_m = 0.019;
   /// Logit lost when the object is occluded (a split or truncated cluster), >= 0.
-  double occluded_logit = 0.5;
+  double occluded_logit = 1.11;
   /// Asymptote for well-seen objects, in [0, 1].
-  double max_probability = 0.98;
+  double max_probability = 0.995;
   /// Detect every object with at least min_points points (oracle / zero-noise runs).
   bool detect_all = false;
 
@@ -54,22 +55,22 @@ struct DetectionProbabilityConfig {
 /// for the heading (no range term) and for the relative size error. n is taken as at
 /// least 1. All values >= 0.
 struct BoxNoiseConfig {
-  double center_base_m = 0.05;
+  double center_base_m = 0.12;
   /// Growth of the centre error with range [m per m].
-  double center_per_m = 0.003;
+  double center_per_m = 0.0021;
   /// Centre error of a one-point cluster [m]; falls with 1/sqrt(n).
-  double center_sparsity_m = 0.5;
-  double vertical_ratio = 0.5;
+  double center_sparsity_m = 0.0;
+  double vertical_ratio = 0.66;
   /// Multiplies the centre, heading and size errors of occluded objects, >= 1.
-  double occluded_factor = 1.5;
-  double heading_base_deg = 2.0;
-  double heading_sparsity_deg = 15.0;
+  double occluded_factor = 1.8;
+  double heading_base_deg = 0.42;
+  double heading_sparsity_deg = 0.0;
   /// Probability that the heading comes out reversed (+180 deg), in [0, 1]: box fitting
   /// cannot tell front from back.
-  double heading_flip_probability = 0.03;
+  double heading_flip_probability = 0.38;
   /// Relative size error (length, width, height each multiplied by 1 + sigma N(0, 1)).
-  double size_base_rel = 0.03;
-  double size_sparsity_rel = 0.3;
+  double size_base_rel = 0.039;
+  double size_sparsity_rel = 0.24;
   /// Noise never shrinks a size below this [m] (nor a size already smaller).
   double min_size_m = 0.1;
 
@@ -93,11 +94,11 @@ struct BoxNoiseConfig {
 ///   score = clamp(min + (max - min) * logistic(slope * ln(n / points_at_half)) + N(0,
 ///   noise_stddev), 0, 1)
 struct ModelScoreConfig {
-  double points_at_half = 15.0;       ///< > 0
-  double slope_per_log_points = 1.5;  ///< >= 0
-  double min = 0.2;                   ///< in [0, 1]
-  double max = 0.95;                  ///< in [min, 1]
-  double noise_stddev = 0.05;         ///< >= 0
+  double points_at_half = 37.0;       ///< > 0
+  double slope_per_log_points = 1.58;  ///< >= 0
+  double min = 0.096;                  ///< in [0, 1]
+  double max = 0.835;                  ///< in [min, 1]
+  double noise_stddev = 0.112;         ///< >= 0
 
   template <class V>
   void visit_config(V& v) {
@@ -131,23 +132,24 @@ struct FalsePositiveShape {
 /// standing on the ground plane, yaw uniform, sizes from one of three shapes.
 struct FalsePositiveConfig {
   /// Mean number per frame, in [0, 100].
-  double rate_per_frame = 0.3;
-  double min_range_m = 3.0;   ///< >= 0
-  double max_range_m = 50.0;  ///< > min_range_m
+  double rate_per_frame = 0.64;
+  double min_range_m = 10.4;  ///< >= 0
+  double max_range_m = 67.5;  ///< > min_range_m
   /// Pose of the sensor above the local ground, to put the boxes on it: height [m] > 0
   /// and tilt [deg] (the LidarMount convention: positive pitch tilts +x down). The
   /// defaults are the roof mount; a roadside unit is typically 5 m and 6 deg.
   double sensor_height_m = 1.9;
   double sensor_roll_deg = 0.0;
   double sensor_pitch_deg = 0.0;
-  FalsePositiveShape car{0.5, 4.5, 1.8, 1.5};
-  FalsePositiveShape pedestrian{0.3, 0.6, 0.6, 1.7};
-  FalsePositiveShape cyclist{0.2, 1.8, 0.6, 1.6};
+  FalsePositiveShape car{0.60, 5.36, 1.92, 1.79};
+  FalsePositiveShape pedestrian{0.40, 0.61, 0.68, 1.41};
+  /// The PCL detector makes no cyclist-like false positives on a CAV (weight 0).
+  FalsePositiveShape cyclist{0.0, 1.8, 0.6, 1.6};
   /// Relative size spread around the shape, >= 0.
-  double size_rel_stddev = 0.15;
+  double size_rel_stddev = 0.23;
   /// Score of a false positive: N(mean, stddev) clamped to [0, 1]. Low by default.
-  double score_mean = 0.3;
-  double score_stddev = 0.1;
+  double score_mean = 0.29;
+  double score_stddev = 0.16;
 
   template <class V>
   void visit_config(V& v) {
@@ -171,7 +173,7 @@ struct DetectorModelConfig {
   BoxNoiseConfig box;
   /// Probability that a detection gets a similar but wrong class, in [0, 1]:
   /// car <-> truck <-> bus, pedestrian <-> cyclist <-> motorcycle (README).
-  double class_confusion_probability = 0.02;
+  double class_confusion_probability = 0.077;
   ModelScoreConfig score;
   FalsePositiveConfig false_positives;
   /// Seed of the model's two random streams; give every agent its own.
@@ -179,6 +181,11 @@ struct DetectorModelConfig {
 
   /// Every object detected exactly as it is (class, box), score 1, no false positives.
   [[nodiscard]] static DetectorModelConfig perfect();
+  /// A roadside unit (sim::roadside_lidar_config(): 5 m mast, pitched 6 deg): the
+  /// values fitted on the roadside units (README, "Calibration"; they see more of each
+  /// object and more false positives than a CAV) and the false positives on the ground
+  /// 5 m below the tilted sensor. The fields it does not set keep the defaults.
+  [[nodiscard]] static DetectorModelConfig roadside();
 
   template <class V>
   void visit_config(V& v) {
