@@ -1,2 +1,4 @@
 cooperrisk_add_gtest(eval_average_precision_test SOURCES average_precision_test.cpp
                      LIBRARIES cooperrisk_metrics cooperrisk_core LABELS unit)
+cooperrisk_add_gtest(eval_prediction_metrics_test SOURCES prediction_metrics_test.cpp
+                     LIBRARIES cooperrisk_metrics LABELS unit)
