@@ -1,1 +1,21 @@
-# Prediction tests (risk_service/prediction). Included from tests/risk/CMakeLists.txt.
+# Prediction tests (risk_service/prediction). Included from tests/risk/CMakeLists.txt;
+# paths are relative to this file.
+#
+# Like tests/fusion/tracking.cmake: the executable's name prefixes every ctest name
+# ("prediction_map_test.MapPredictorTest.TurnModesAtJunction"), so that
+# `ctest -R prediction` selects exactly these tests.
+function(cooperrisk_prediction_gtest name)
+  cmake_parse_arguments(arg "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest GTest::gtest_main
+                        cooperrisk_warnings)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS unit)
+endfunction()
+
+# The shipped scenarios run by the calibration (and the layouts of the junction tests).
+cooperrisk_prediction_gtest(prediction_calibration_test
+                            SOURCES ${CMAKE_CURRENT_LIST_DIR}/prediction_calibration_test.cpp
+                            LIBRARIES cooperrisk_prediction cooperrisk_world cooperrisk_core)
+target_compile_definitions(prediction_calibration_test PRIVATE
+  COOPERRISK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
