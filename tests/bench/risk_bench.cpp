@@ -1,0 +1,115 @@
+// Risk maps and the query API on a dense scene: 60 participants (cars, trucks, cyclists,
+// pedestrians) anywhere on the default 282 x 160 grid, 6 modes each fanning out over
+// 3 s, 7 map steps. Baseline in the same run: the straightforward map (every cell x
+// every mode through RiskField::expected_value, fast method, no truncation, one thread).
+// Run: build/risk/tests/risk/cooperrisk_risk_bench --benchmark_repetitions=5
+//        --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "cooperrisk/risk/risk_map_builder.hpp"
+#include "cooperrisk/risk/risk_query.hpp"
+
+namespace cooperrisk::risk {
+namespace {
+
+constexpr int kParticipants = 60;
+constexpr int kModes = 6;
+const EgoState kEgo{0.0, 0.0, 0.0, 10.0};
+
+msg::PredictionSet dense_scene() {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> x(-68.0, 68.0);
+  std::uniform_real_distribution<double> y(-38.0, 38.0);
+  std::uniform_real_distribution<double> heading(-3.14, 3.14);
+  std::uniform_real_distribution<double> speed(0.0, 14.0);
+  const msg::ObjectClass classes[] = {msg::ObjectClass::kCar, msg::ObjectClass::kCar,
+                                      msg::ObjectClass::kTruck, msg::ObjectClass::kCyclist,
+                                      msg::ObjectClass::kPedestrian};
+  msg::PredictionSet set;
+  set.ego_id = "cav1";
+  for (int i = 0; i < kParticipants; ++i) {
+    msg::ObjectPrediction object;
+    object.track_id = static_cast<std::uint32_t>(i);
+    object.object_class = classes[i % 5];
+    const double x0 = x(rng);
+    const double y0 = y(rng);
+    const double h0 = heading(rng);
+    const double v = speed(rng);
+    for (int j = 0; j < kModes; ++j) {
+      msg::PredictedMode mode;
+      mode.weight = 1.0 / kModes;
+      const double h = h0 + 0.12 * (j - 2.5);
+      for (int k = 1; k <= 6; ++k) {
+        const double t = 0.5 * k;
+        mode.steps.push_back({t, x0 + v * t * std::cos(h), y0 + v * t * std::sin(h),
+                              0.3 + 0.35 * t, 0.25 + 0.2 * t, 0.2, h, v});
+      }
+      object.modes.push_back(mode);
+    }
+    set.objects.push_back(object);
+  }
+  return set;
+}
+
+void BM_RiskMapTruncated(benchmark::State& state) {
+  RiskMapConfig map;
+  map.threads = static_cast<int>(state.range(0));
+  RiskMapBuilder builder(RiskFieldConfig{}, map);
+  const msg::PredictionSet set = dense_scene();
+  for (auto _ : state) {
+    RiskMapResult r = builder.build(set, kEgo);
+    benchmark::DoNotOptimize(r.map.cells_f32.data());
+  }
+  state.counters["threads"] = static_cast<double>(map.threads);
+}
+BENCHMARK(BM_RiskMapTruncated)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RiskMapStraightforward(benchmark::State& state) {
+  const RiskField field{RiskFieldConfig{}};
+  const RiskMapConfig map;
+  const ModeTracks tracks = make_mode_tracks(dense_scene(), field.config());
+  for (auto _ : state) {
+    std::vector<double> cells = reference_risk_grid(field, map, tracks, kEgo);
+    benchmark::DoNotOptimize(cells.data());
+  }
+}
+BENCHMARK(BM_RiskMapStraightforward)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// One E[V] evaluation; the ego walks over 64 positions from the centre to 40 m out.
+void BM_Expectation(benchmark::State& state) {
+  RiskFieldConfig config;
+  config.expectation = state.range(0) == 0 ? ExpectationMethod::kExact : ExpectationMethod::kFast;
+  const RiskField field(config);
+  const GaussianParticipant p = gaussian_from_sigmas(5.0, 2.0, 1.0, 0.6, 0.3, 0.4, 6.0, 1500.0);
+  std::vector<EgoState> egos;
+  for (int i = 0; i < 64; ++i) egos.push_back({5.0 + 0.6 * i, 2.0 - 0.2 * i, 0.1, 9.0});
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(field.expected_value_and_gradient(egos[i++ % egos.size()], p));
+  }
+  state.SetLabel(state.range(0) == 0 ? "exact (32 nodes)" : "fast (3x3 Gauss-Hermite)");
+}
+BENCHMARK(BM_Expectation)->Arg(0)->Arg(1);
+
+// The planner's call: value + gradient at one trajectory point, 60 x 6 modes summed.
+void BM_QueryValueAndGradient(benchmark::State& state) {
+  RiskFieldConfig config;
+  config.expectation = state.range(0) == 0 ? ExpectationMethod::kExact : ExpectationMethod::kFast;
+  const RiskQuery query(config, dense_scene());
+  double t = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(query.evaluate({3.0 * t, 0.5, 0.05, 10.0}, t));
+    t = t > 3.0 ? 0.0 : t + 0.1;
+  }
+  state.SetLabel(state.range(0) == 0 ? "exact" : "fast");
+}
+BENCHMARK(BM_QueryValueAndGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace cooperrisk::risk
+
+BENCHMARK_MAIN();
