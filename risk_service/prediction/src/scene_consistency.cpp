@@ -20,61 +20,131 @@ struct PairConflicts {
   [[nodiscard]] bool at(std::size_t a, std::size_t b) const { return conflict[a * modes_k + b] != 0; }
 };
 
-msg::Box3 step_box(const msg::PredictedStep& s, double length_m, double width_m) {
+double radius(const SceneObject& o) { return 0.5 * std::hypot(o.length_m, o.width_m); }
+
+// One predicted footprint: centre and heading direction.
+struct StepPose {
+  double x = 0.0;
+  double y = 0.0;
+  double c = 1.0;
+  double s = 0.0;
+};
+
+StepPose pose_of(const msg::PredictedStep& p) {
+  return {p.x_m, p.y_m, std::cos(p.heading_rad), std::sin(p.heading_rad)};
+}
+
+// Separating-axis test of two footprints: true when some box axis separates them (then
+// their intersection area is 0). Exact, and much cheaper than the polygon clip, which
+// only runs when this finds no separating axis.
+bool separated(const StepPose& p, double la, double wa, const StepPose& q, double lb, double wb) {
+  const double dx = q.x - p.x;
+  const double dy = q.y - p.y;
+  const double axes[4][2] = {{p.c, p.s}, {-p.s, p.c}, {q.c, q.s}, {-q.s, q.c}};
+  for (const auto& ax : axes) {
+    const double ra = 0.5 * la * std::abs(ax[0] * p.c + ax[1] * p.s) +
+                      0.5 * wa * std::abs(-ax[0] * p.s + ax[1] * p.c);
+    const double rb = 0.5 * lb * std::abs(ax[0] * q.c + ax[1] * q.s) +
+                      0.5 * wb * std::abs(-ax[0] * q.s + ax[1] * q.c);
+    if (std::abs(ax[0] * dx + ax[1] * dy) >= ra + rb) return true;
+  }
+  return false;
+}
+
+msg::Box3 box_of(const StepPose& p, double length_m, double width_m) {
   msg::Box3 b;
-  b.x_m = s.x_m;
-  b.y_m = s.y_m;
+  b.x_m = p.x;
+  b.y_m = p.y;
   b.length_m = length_m;
   b.width_m = width_m;
-  b.yaw_rad = s.heading_rad;
+  b.yaw_rad = std::atan2(p.s, p.c);
   return b;
 }
 
-double radius(const SceneObject& o) { return 0.5 * std::hypot(o.length_m, o.width_m); }
+// The TOR overlap rule at one step (intersection area > 0), with cheap rejections first.
+bool step_overlap(const StepPose& p, double la, double wa, const StepPose& q, double lb,
+                  double wb, double reach) {
+  const double dx = p.x - q.x;
+  const double dy = p.y - q.y;
+  if (dx * dx + dy * dy > reach * reach || separated(p, la, wa, q, lb, wb)) return false;
+  return geometry::bev_intersection_area(box_of(p, la, wa), box_of(q, lb, wb)) > 0.0;
+}
 
-// Axis-aligned box around every predicted box of an object.
+// Axis-aligned box around predicted footprints.
 struct Envelope {
   double min_x = std::numeric_limits<double>::infinity();
   double min_y = std::numeric_limits<double>::infinity();
   double max_x = -std::numeric_limits<double>::infinity();
   double max_y = -std::numeric_limits<double>::infinity();
-};
-
-Envelope envelope(const SceneObject& o) {
-  Envelope e;
-  const double r = radius(o);
-  for (const msg::PredictedMode& m : o.prediction.modes) {
-    for (const msg::PredictedStep& s : m.steps) {
-      e.min_x = std::min(e.min_x, s.x_m - r);
-      e.max_x = std::max(e.max_x, s.x_m + r);
-      e.min_y = std::min(e.min_y, s.y_m - r);
-      e.max_y = std::max(e.max_y, s.y_m + r);
-    }
+  void add(double x, double y, double r) {
+    min_x = std::min(min_x, x - r);
+    max_x = std::max(max_x, x + r);
+    min_y = std::min(min_y, y - r);
+    max_y = std::max(max_y, y + r);
   }
-  return e;
-}
+  void add(const Envelope& e) {
+    add(e.min_x, e.min_y, 0.0);
+    add(e.max_x, e.max_y, 0.0);
+  }
+};
 
 bool intersects(const Envelope& a, const Envelope& b) {
   return a.min_x <= b.max_x && b.min_x <= a.max_x && a.min_y <= b.max_y && b.min_y <= a.max_y;
 }
 
+// An object's modes prepared for many overlap tests.
+struct Footprints {
+  double length = 0.0;
+  double width = 0.0;
+  double radius = 0.0;
+  std::vector<std::vector<StepPose>> poses;  // [mode][step]
+  std::vector<Envelope> mode_envelopes;
+  Envelope envelope;
+};
+
+Footprints footprints_of(const SceneObject& o) {
+  Footprints f{o.length_m, o.width_m, radius(o), {}, {}, {}};
+  for (const msg::PredictedMode& m : o.prediction.modes) {
+    std::vector<StepPose> poses;
+    Envelope e;
+    for (const msg::PredictedStep& s : m.steps) {
+      poses.push_back(pose_of(s));
+      e.add(s.x_m, s.y_m, f.radius);
+    }
+    f.poses.push_back(std::move(poses));
+    f.mode_envelopes.push_back(e);
+    f.envelope.add(e);
+  }
+  return f;
+}
+
+bool modes_overlap(const Footprints& a, std::size_t ma, const Footprints& b, std::size_t mb) {
+  if (!intersects(a.mode_envelopes[ma], b.mode_envelopes[mb])) return false;
+  const auto& pa = a.poses[ma];
+  const auto& pb = b.poses[mb];
+  const double reach = a.radius + b.radius;
+  for (std::size_t s = 0; s < std::min(pa.size(), pb.size()); ++s) {
+    if (step_overlap(pa[s], a.length, a.width, pb[s], b.length, b.width, reach)) return true;
+  }
+  return false;
+}
+
 std::vector<PairConflicts> find_conflicts(std::span<const SceneObject> objects) {
-  std::vector<Envelope> env;
-  env.reserve(objects.size());
-  for (const SceneObject& o : objects) env.push_back(envelope(o));
+  std::vector<Footprints> fp;
+  fp.reserve(objects.size());
+  for (const SceneObject& o : objects) fp.push_back(footprints_of(o));
   std::vector<PairConflicts> pairs;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     for (std::size_t k = i + 1; k < objects.size(); ++k) {
-      if (!intersects(env[i], env[k])) continue;
-      const auto& mi = objects[i].prediction.modes;
-      const auto& mk = objects[k].prediction.modes;
-      PairConflicts p{i, k, mk.size(), std::vector<char>(mi.size() * mk.size(), 0)};
+      if (!intersects(fp[i].envelope, fp[k].envelope)) continue;
+      const std::size_t ni = fp[i].poses.size();
+      const std::size_t nk = fp[k].poses.size();
+      PairConflicts p{i, k, nk, std::vector<char>(ni * nk, 0)};
       bool any = false;
-      for (std::size_t a = 0; a < mi.size(); ++a) {
-        for (std::size_t b = 0; b < mk.size(); ++b) {
-          const bool c = modes_overlap(mi[a], objects[i].length_m, objects[i].width_m, mk[b],
-                                       objects[k].length_m, objects[k].width_m);
-          p.conflict[a * mk.size() + b] = c ? 1 : 0;
+      for (std::size_t a = 0; a < ni; ++a) {
+        for (std::size_t b = 0; b < nk; ++b) {
+          const bool c = modes_overlap(fp[i], a, fp[k], b);
+          p.conflict[a * nk + b] = c ? 1 : 0;
           any = any || c;
         }
       }
@@ -149,10 +219,7 @@ bool modes_overlap(const msg::PredictedMode& a, double la, double wa, const msg:
   const double reach = 0.5 * (std::hypot(la, wa) + std::hypot(lb, wb));
   const std::size_t steps = std::min(a.steps.size(), b.steps.size());
   for (std::size_t s = 0; s < steps; ++s) {
-    const msg::PredictedStep& p = a.steps[s];
-    const msg::PredictedStep& q = b.steps[s];
-    if (std::hypot(p.x_m - q.x_m, p.y_m - q.y_m) > reach) continue;
-    if (geometry::bev_intersection_area(step_box(p, la, wa), step_box(q, lb, wb)) > 0.0) return true;
+    if (step_overlap(pose_of(a.steps[s]), la, wa, pose_of(b.steps[s]), lb, wb, reach)) return true;
   }
   return false;
 }
