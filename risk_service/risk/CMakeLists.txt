@@ -14,8 +14,10 @@ add_library(cooperrisk::risk ALIAS cooperrisk_risk)
 target_include_directories(cooperrisk_risk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cooperrisk_risk PUBLIC cooperrisk_msg PRIVATE Threads::Threads
                       cooperrisk_warnings)
-# The map's inner loop only: -O3 vectorizes it (RelWithDebInfo's -O2 does not), and
-# without errno a vector sqrt needs no scalar fallback. Nothing else changes semantics.
+# The map's inner loop only (one function, float cells): -O3 vectorizes it (the -O2 of
+# RelWithDebInfo does not), without errno a vector sqrt needs no scalar fallback, and
+# unsafe-math lets 1/sqrt be rsqrt + one Newton step (a few float ulps, 1.4x faster).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(src/map_kernel.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
+  set_source_files_properties(src/map_kernel.cpp PROPERTIES COMPILE_OPTIONS
+                              "-O3;-fno-math-errno;-funsafe-math-optimizations")
 endif()

@@ -6,6 +6,7 @@
 //        --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -68,14 +69,32 @@ void BM_RiskMapTruncated(benchmark::State& state) {
 }
 BENCHMARK(BM_RiskMapTruncated)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Also reports how far the truncated map is from this one: the largest cell error, the
+// bound of the worst step, and the largest cell value, over all 7 steps.
 void BM_RiskMapStraightforward(benchmark::State& state) {
   const RiskField field{RiskFieldConfig{}};
   const RiskMapConfig map;
   const ModeTracks tracks = make_mode_tracks(dense_scene(), field.config());
+  std::vector<double> cells;
   for (auto _ : state) {
-    std::vector<double> cells = reference_risk_grid(field, map, tracks, kEgo);
+    cells = reference_risk_grid(field, map, tracks, kEgo);
     benchmark::DoNotOptimize(cells.data());
   }
+  RiskMapBuilder builder(RiskFieldConfig{}, map);
+  const std::vector<float> truncated = builder.fill(tracks, kEgo);
+  double max_error = 0.0;
+  double max_value = 0.0;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    max_error = std::max(max_error, std::abs(truncated[i] - cells[i]));
+    max_value = std::max(max_value, cells[i]);
+  }
+  double bound = 0.0;
+  for (std::size_t s = 0; s < map.step_times_s.size(); ++s) {
+    bound = std::max(bound, truncation_error_bound(field, map, tracks, kEgo, s));
+  }
+  state.counters["max_error"] = max_error;
+  state.counters["bound"] = bound;
+  state.counters["max_value"] = max_value;
 }
 BENCHMARK(BM_RiskMapStraightforward)->Unit(benchmark::kMillisecond)->Iterations(1);
 

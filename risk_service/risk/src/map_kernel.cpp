@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-// Compiled with -O3 -fno-math-errno (CMakeLists.txt) so that the loop vectorizes, and
+// Compiled with -O3 and relaxed float math (CMakeLists.txt) so that the loop vectorizes, and
 // cloned per instruction set: the project builds for baseline x86-64, and the AVX-512 /
 // AVX2 versions are 3-4 times faster on the machines we run on (README.md, performance).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)

@@ -16,42 +16,47 @@ WorkerPool::~WorkerPool() {
 }
 
 void WorkerPool::run(int task_count, const std::function<void(int)>& task) {
+  Job job;
+  job.task = &task;
+  job.task_count = task_count;
   {
     const std::lock_guard lock(mutex_);
-    task_ = &task;
-    task_count_ = task_count;
-    next_task_.store(0, std::memory_order_relaxed);
-    busy_workers_ = static_cast<int>(threads_.size());
+    job_ = &job;
     ++generation_;
   }
   wake_.notify_all();
-  drain();
+  const int done_here = drain(job);
   std::unique_lock lock(mutex_);
-  done_.wait(lock, [this] { return busy_workers_ == 0; });
-  task_ = nullptr;
+  job.tasks_done += done_here;
+  done_.wait(lock, [&] { return job.tasks_done == task_count && workers_in_job_ == 0; });
+  job_ = nullptr;  // a worker waking up late finds nothing to do
 }
 
 void WorkerPool::worker_loop() {
   std::uint64_t seen = 0;
+  std::unique_lock lock(mutex_);
   while (true) {
-    {
-      std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-      if (stopping_) return;
-      seen = generation_;
-    }
-    drain();
-    const std::lock_guard lock(mutex_);
-    if (--busy_workers_ == 0) done_.notify_one();
+    wake_.wait(lock, [&] { return stopping_ || (job_ != nullptr && generation_ != seen); });
+    if (stopping_) return;
+    seen = generation_;
+    Job& job = *job_;
+    ++workers_in_job_;
+    lock.unlock();
+    const int done_here = drain(job);
+    lock.lock();
+    job.tasks_done += done_here;
+    --workers_in_job_;
+    done_.notify_one();
   }
 }
 
-// task_ and task_count_ were written under the mutex before generation_ changed, and
-// every thread that gets here has taken the mutex since, so it sees them.
-void WorkerPool::drain() {
-  for (int i = next_task_.fetch_add(1); i < task_count_; i = next_task_.fetch_add(1)) {
-    (*task_)(i);
+int WorkerPool::drain(Job& job) {
+  int done = 0;
+  for (int i = job.next_task.fetch_add(1); i < job.task_count; i = job.next_task.fetch_add(1)) {
+    (*job.task)(i);
+    ++done;
   }
+  return done;
 }
 
 }  // namespace cooperrisk::risk::detail

@@ -159,9 +159,11 @@ struct RiskMapConfig {
   /// Truncation fraction tau in [0, 1): a mode's contribution to a cell is skipped (or,
   /// closer in, taken at the mean instead of the full expectation) only where that
   /// provably changes it by at most tau times the mode's peak w (c0 dv^2 + c1) / eps.
-  /// 0 = the untruncated map. 1e-3 keeps the whole field of every mode on the default
-  /// grid and still makes a 60 x 6 map within 20 ms (README.md, truncation).
-  double truncation_fraction = 1e-3;
+  /// 0 = the untruncated map. 3e-3: skipping starts at |z| ~ eps / tau = 330 m, beyond
+  /// the default grid, because V decays only as 1/r and the dropped tails of hundreds of
+  /// modes add up (tau = 1e-2 already costs 9 % of the map maximum on the 60 x 6 scene,
+  /// 3e-3 costs 0.2 %); the speed comes from the cheap mean-value zone (README.md).
+  double truncation_fraction = 3e-3;
   /// Threads that fill the map (the caller's thread is one of them), in [1, 64].
   int threads = 2;
 
