@@ -55,11 +55,12 @@ struct NodeFixture : ::testing::Test {
     f.detections = std::move(detections);
     shared_pub.publish(f);
   }
+  // `shared` / `ego`: sequence number + 1 of the newest frame published (0 = none).
   void publish_report(const std::string& agent, std::uint64_t tick, std::uint64_t shared,
                       std::uint64_t ego) {
     msg::Status s;
     s.node_name = agent;
-    s.counters = {{"frames_shared", shared}, {"ego_frames", ego}};
+    s.counters = {{"last_shared_sequence", shared}, {"last_ego_sequence", ego}};
     sim::report_tick(s, tick);
     status_pub.publish(s);
   }
@@ -68,9 +69,9 @@ struct NodeFixture : ::testing::Test {
   bus::Publisher<msg::GroundTruth> truth_pub =
       bus.advertise<msg::GroundTruth>("v2x/ground_truth", bus::QoS::reliable());
   bus::Publisher<msg::DetectionFrame> ego_pub =
-      bus.advertise<msg::DetectionFrame>("v2x/ego_detections", bus::QoS::reliable());
+      bus.advertise<msg::DetectionFrame>("v2x/ego_detections", bus::QoS::latched(1));
   bus::Publisher<msg::DetectionFrame> shared_pub =
-      bus.advertise<msg::DetectionFrame>("v2x/detections", bus::QoS::reliable());
+      bus.advertise<msg::DetectionFrame>("v2x/detections", bus::QoS::latched(1));
   bus::Publisher<msg::Status> status_pub =
       bus.advertise<msg::Status>("v2x/status", bus::QoS::reliable());
   std::vector<msg::FusedObjects> views;
@@ -194,8 +195,8 @@ TEST_F(NodeFixture, LockStepWaitsForEveryAwaitedFrameThenReportsTheTick) {
   c.wait_for = {"cav1", "rsu1"};
   FusionNode node(bus, c);
   publish_truth(0);
-  publish_report("cav1", 0, 0, 1);  // cav1 says it published one own frame...
-  publish_report("rsu1", 0, 1, 0);  // ... and rsu1 one shared frame
+  publish_report("cav1", 0, 0, 1);  // cav1 says it published its own frame 0 ...
+  publish_report("rsu1", 0, 1, 0);  // ... and rsu1 its shared frame 0
   drain();
   EXPECT_FALSE(node.last_tick().has_value());  // neither frame has arrived yet
   publish_ego(0, {car_at(5.0, 0.0)});
@@ -214,6 +215,18 @@ TEST_F(NodeFixture, LockStepWaitsForEveryAwaitedFrameThenReportsTheTick) {
   ASSERT_EQ(reports.size(), 2u);
   EXPECT_EQ(reports[1], reports[0]);
   EXPECT_EQ(node.counters().ticks, 1u);
+}
+
+TEST_F(NodeFixture, LockStepIsNotHeldUpByAFrameLostBeforeTheReaderMatched) {
+  FusionNodeConfig c;
+  c.wait_for = {"cav1"};
+  FusionNode node(bus, c);
+  publish_truth(1);
+  publish_report("cav1", 1, 0, 2);  // its newest own frame is frame 1; frame 0 never came
+  publish_ego(1, {car_at(5.0, 0.0)});
+  drain();
+  EXPECT_EQ(node.last_tick(), 1u);
+  EXPECT_EQ(node.counters().wait_timeouts, 0u);
 }
 
 TEST_F(NodeFixture, LockStepGivesUpAfterItsTimeoutAndCountsIt) {

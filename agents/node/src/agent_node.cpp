@@ -57,6 +57,8 @@ sim::LidarConfig lidar_for(const AgentNodeConfig& config, msg::AgentKind kind,
 
 }  // namespace
 
+bus::QoS frame_qos() { return bus::QoS::latched(1); }
+
 AgentNode::AgentNode(bus::Bus& bus, const AgentNodeConfig& config,
                      const sim::ScenarioConfig& scenario)
     : bus_(bus),
@@ -65,8 +67,8 @@ AgentNode::AgentNode(bus::Bus& bus, const AgentNodeConfig& config,
       lidar_(sim::LidarConfig{}),
       link_(config.link),
       info_pub_(bus.advertise<msg::AgentInfo>("v2x/agent_info", bus::QoS::latched())),
-      detections_pub_(bus.advertise<msg::DetectionFrame>("v2x/detections", bus::QoS::reliable())),
-      ego_pub_(bus.advertise<msg::DetectionFrame>("v2x/ego_detections", bus::QoS::reliable())),
+      detections_pub_(bus.advertise<msg::DetectionFrame>("v2x/detections", frame_qos())),
+      ego_pub_(bus.advertise<msg::DetectionFrame>("v2x/ego_detections", frame_qos())),
       status_pub_(bus.advertise<msg::Status>("v2x/status", bus::QoS::reliable())),
       truth_sub_(bus.subscribe<msg::GroundTruth>(
           "v2x/ground_truth", bus::QoS::reliable(),
@@ -155,6 +157,8 @@ void AgentNode::publish_status(std::int64_t stamp_ns, std::uint64_t tick, double
   const LinkCounters& l = link_.counters();
   s.counters = {{"frames_shared", counters_.frames_shared},
                 {"ego_frames", counters_.ego_frames},
+                {"last_shared_sequence", counters_.last_shared_sequence},
+                {"last_ego_sequence", counters_.last_ego_sequence},
                 {"detections", counters_.detections},
                 {"rejected_inputs", counters_.rejected_inputs},
                 {"not_in_ground_truth", counters_.not_in_ground_truth},
@@ -227,6 +231,7 @@ void AgentNode::on_ground_truth(const msg::GroundTruth& truth) {
   if (kind_ == msg::AgentKind::kCav) {  // the ego's own view
     ego_pub_.publish(frame.detections);
     ++counters_.ego_frames;
+    counters_.last_ego_sequence = std::uint64_t{frame.detections.sequence_number} + 1;
   }
   const SubmitResult submitted = link_.submit(frame);
   if (submitted.status == SubmitStatus::kRejected) {
@@ -249,6 +254,7 @@ void AgentNode::publish_due(std::int64_t now_ns) {
     info_pub_.publish(due.info);
     detections_pub_.publish(due.detections);
     ++counters_.frames_shared;
+    counters_.last_shared_sequence = std::uint64_t{due.detections.sequence_number} + 1;
   }
 }
 

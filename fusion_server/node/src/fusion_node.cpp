@@ -39,6 +39,10 @@ bool in_range(const EvaluationRange& r, const msg::Box3& b) {
   return b.x_m >= r.min_x_m && b.x_m <= r.max_x_m && b.y_m >= r.min_y_m && b.y_m <= r.max_y_m;
 }
 
+// The agents' frame streams: transient-local (their newest frame reaches us even when
+// our reader matched after it was published) and room for a burst of every agent.
+bus::QoS frame_qos() { return bus::QoS::latched(8); }
+
 std::string prefixed(std::string_view prefix, const std::optional<std::string>& error) {
   return std::string(prefix) + "." + *error;
 }
@@ -118,10 +122,10 @@ FusionNode::FusionNode(bus::Bus& bus, const FusionNodeConfig& config)
                                           ego_gate_.on_agent_info(info, now_ns_);
                                         })),
       shared_sub_(bus.subscribe<msg::DetectionFrame>(
-          "v2x/detections", bus::QoS::reliable(),
+          "v2x/detections", frame_qos(),
           [this](const msg::DetectionFrame& f, const bus::SampleInfo&) { on_frame(f, false); })),
       ego_sub_(bus.subscribe<msg::DetectionFrame>(
-          "v2x/ego_detections", bus::QoS::reliable(),
+          "v2x/ego_detections", frame_qos(),
           [this](const msg::DetectionFrame& f, const bus::SampleInfo&) { on_frame(f, true); })),
       truth_sub_(bus.subscribe<msg::GroundTruth>(
           "v2x/ground_truth", bus::QoS::reliable(),
@@ -149,7 +153,8 @@ FusionNode::EgoView& FusionNode::view_of(const std::string& ego_id) {
 
 void FusionNode::on_frame(const msg::DetectionFrame& frame, bool ego_stream) {
   ++counters_.frames_received;
-  ++(ego_stream ? ego_received_ : shared_received_)[frame.agent_id];
+  std::uint64_t& newest = (ego_stream ? ego_received_ : shared_received_)[frame.agent_id];
+  newest = std::max(newest, std::uint64_t{frame.sequence_number} + 1);
   const FrameVerdict verdict =
       (ego_stream ? ego_gate_ : shared_gate_).on_frame(frame, arrival_now_ns());
   if (!verdict.accepted()) ++counters_.frames_rejected;
@@ -163,8 +168,10 @@ void FusionNode::on_status(const msg::Status& status) {
   if (!tick) return;
   AgentReport& r = reports_[status.node_name];
   r.tick = std::max(r.tick, *tick);
-  r.frames_shared = std::max(r.frames_shared, counter(status, "frames_shared").value_or(0));
-  r.ego_frames = std::max(r.ego_frames, counter(status, "ego_frames").value_or(0));
+  r.last_shared_sequence =
+      std::max(r.last_shared_sequence, counter(status, "last_shared_sequence").value_or(0));
+  r.last_ego_sequence =
+      std::max(r.last_ego_sequence, counter(status, "last_ego_sequence").value_or(0));
   fuse_pending_if_ready();
 }
 
@@ -192,7 +199,8 @@ bool FusionNode::awaited_reports_in(std::uint64_t tick) const {
     const auto ego = ego_received_.find(agent);
     const std::uint64_t got_shared = shared == shared_received_.end() ? 0 : shared->second;
     const std::uint64_t got_ego = ego == ego_received_.end() ? 0 : ego->second;
-    if (got_shared < r->second.frames_shared || got_ego < r->second.ego_frames) return false;
+    if (got_shared < r->second.last_shared_sequence || got_ego < r->second.last_ego_sequence)
+      return false;
   }
   return true;
 }
@@ -224,7 +232,11 @@ std::vector<std::string> FusionNode::egos_of(const msg::GroundTruth& truth) cons
     }
     std::sort(egos.begin(), egos.end());
   } else {
-    for (const AgentGateStatus* a : ego_gate_.agents()) egos.push_back(a->agent_id);
+    // Every agent that has sent its own clean frames (the gate also knows the roadside
+    // units, from their AgentInfo).
+    for (const AgentGateStatus* a : ego_gate_.agents()) {
+      if (a->counters.frames_received > 0) egos.push_back(a->agent_id);
+    }
   }
   return egos;
 }

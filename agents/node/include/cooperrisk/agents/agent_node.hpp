@@ -74,10 +74,20 @@ struct AgentNodeConfig {
   }
 };
 
+/// QoS of v2x/detections and v2x/ego_detections: reliable, and the newest frame of every
+/// agent kept for late joiners (transient-local, depth 1 per agent), so a fusion server
+/// whose reader matches after the agent published (DDS discovery) still gets that frame.
+/// A reader that wants it must also ask for transient-local.
+[[nodiscard]] bus::QoS frame_qos();
+
 struct AgentCounters {
   std::uint64_t ticks = 0;
-  std::uint64_t frames_shared = 0;        ///< left the link (published on v2x/detections)
-  std::uint64_t ego_frames = 0;           ///< CAVs: published on v2x/ego_detections
+  std::uint64_t frames_shared = 0;  ///< left the link (published on v2x/detections)
+  std::uint64_t ego_frames = 0;     ///< CAVs: published on v2x/ego_detections
+  /// Sequence number + 1 of the newest frame published on each stream (0 = none yet):
+  /// the fusion server waits until it holds that frame (a lock-step run's barrier).
+  std::uint64_t last_shared_sequence = 0;
+  std::uint64_t last_ego_sequence = 0;
   std::uint64_t detections = 0;           ///< in all captured frames
   std::uint64_t rejected_inputs = 0;      ///< bad ground truth or point clouds (see Status)
   std::uint64_t not_in_ground_truth = 0;  ///< ticks in which this CAV was missing

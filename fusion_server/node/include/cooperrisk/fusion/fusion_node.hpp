@@ -26,10 +26,12 @@
 // tick further than the ticks we have seen); at a fusion tick the agents heard within
 // the gate's timeout of the tick's stamp are fused. Ages and timeouts are in sim time.
 // Determinism in lock-step runs: with `wait_for` listing the agents, tick k is fused
-// only once each of them has reported tick k on v2x/status AND every frame it reported
-// (its cumulative frames_shared and ego_frames counters) has arrived; a wall-clock
-// timeout (wait_timeout_s) fuses with what there is and is counted. Without `wait_for`
-// a tick is fused as soon as it arrives.
+// only once each of them has reported tick k on v2x/status AND the newest frame it
+// reported on each stream (its last_shared_sequence / last_ego_sequence counters) has
+// arrived (sequence numbers, not counts: a frame lost while DDS discovery was still
+// matching must not hold every later tick up); a wall-clock timeout (wait_timeout_s)
+// fuses with what there is and is counted. Without `wait_for` a tick is fused as soon
+// as it arrives.
 // Threading: one thread spins the bus and calls poll(); callbacks do the work.
 
 #include <array>
@@ -67,8 +69,9 @@ struct FusionNodeConfig {
   std::vector<std::string> egos;
   /// Agents whose tick reports a tick waits for (lock-step runs); empty = fuse at once.
   std::vector<std::string> wait_for;
-  /// Wall-clock wait for those reports before fusing anyway [s].
-  double wait_timeout_s = 2.0;
+  /// Wall-clock wait for those reports before fusing anyway [s]. Generous: DDS discovery
+  /// between vendors can take seconds at start-up, and lock-step is about determinism.
+  double wait_timeout_s = 10.0;
   /// How far the world's clock may be ahead of the latest tick this node has seen [s]:
   /// one tick at 10 Hz, because an agent may publish its frame of tick k before tick
   /// k reaches us. Frames are vetted against the latest tick + this.
@@ -135,8 +138,8 @@ class FusionNode {
   };
   struct AgentReport {
     std::uint64_t tick = 0;
-    std::uint64_t frames_shared = 0;
-    std::uint64_t ego_frames = 0;
+    std::uint64_t last_shared_sequence = 0;  // sequence + 1 of the newest frame published
+    std::uint64_t last_ego_sequence = 0;
   };
 
   void on_ground_truth(const msg::GroundTruth& truth);
@@ -159,6 +162,7 @@ class FusionNode {
   InputGate ego_gate_;
   std::map<std::string, EgoView, std::less<>> views_;
   std::map<std::string, AgentReport, std::less<>> reports_;
+  // Per agent: sequence + 1 of the newest frame received on each stream.
   std::map<std::string, std::uint64_t, std::less<>> shared_received_;
   std::map<std::string, std::uint64_t, std::less<>> ego_received_;
   std::optional<msg::GroundTruth> pending_;
