@@ -63,13 +63,15 @@ std::vector<msg::TrackedObject> scene(const map::LaneGraph& g, const msg::Pose3&
     const auto id = static_cast<std::uint32_t>(i + 1);
     const double speed = unit(rng) < 0.2 ? 0.0 : 1.0 + 11.0 * unit(rng);
     if (i % 10 == 0 && !g.crosswalks().empty()) {
-      const map::Crosswalk& cw = g.crosswalks()[static_cast<std::size_t>(i / 10) % g.crosswalks().size()];
+      const map::Crosswalk& cw =
+          g.crosswalks()[static_cast<std::size_t>(i / 10) % g.crosswalks().size()];
       const double s = unit(rng) * cw.centre.length_m();
       out.push_back(object(id, msg::ObjectClass::kPedestrian, cw.centre.point_at(s),
                            cw.centre.heading_at(s), std::min(speed, 1.5), ego));
       continue;
     }
-    const map::Lane& lane = g.lanes()[static_cast<std::size_t>(unit(rng) * g.lanes().size()) % g.lanes().size()];
+    const map::Lane& lane =
+        g.lanes()[static_cast<std::size_t>(unit(rng) * g.lanes().size()) % g.lanes().size()];
     const double s = unit(rng) * lane.centre.length_m();
     const auto c = i % 10 == 5 ? msg::ObjectClass::kCyclist : msg::ObjectClass::kCar;
     out.push_back(object(id, c, lane.centre.point_at(s), lane.centre.heading_at(s), speed, ego));

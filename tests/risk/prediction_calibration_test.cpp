@@ -1,8 +1,8 @@
 // Calibration of the predictors' sigma models on the shipped generated scenarios
 // (deploy/scenarios/*.yaml with world: generated; the held-out suite is not used).
 //
-// Each world runs its duration_s twice (its seed, seed + 1000); ground truth is sampled at 2 Hz. At every sample
-// time t0 >= 2 s, every participant present at t0 - 2 ... t0 + 3 s gives one forecast
+// Each world runs its duration_s twice (its seed, seed + 1000); ground truth is sampled at 2 Hz. At
+// every sample time t0 >= 2 s, every participant present at t0 - 2 ... t0 + 3 s gives one forecast
 // from its ground-truth state (history: the five 2 Hz samples t0 - 2 ... t0), and its
 // errors at 0.5 ... 3 s are split into along-track (along the predicted heading) and
 // cross-track. The RMS per step and class group is fitted with fit_sigma_model().
@@ -127,9 +127,10 @@ double fde(const msg::PredictedMode& m, const std::vector<const msg::GroundTruth
                     m.steps.back().y_m - fut.back()->box.y_m);
 }
 
-void add_displacement(const msg::PredictionSet& set,
-                      const std::map<std::uint32_t, std::vector<const msg::GroundTruthObject*>>& fut,
-                      const std::map<std::uint32_t, msg::Box3>& boxes, Displacement& d) {
+void add_displacement(
+    const msg::PredictionSet& set,
+    const std::map<std::uint32_t, std::vector<const msg::GroundTruthObject*>>& fut,
+    const std::map<std::uint32_t, msg::Box3>& boxes, Displacement& d) {
   for (const msg::ObjectPrediction& o : set.objects) {
     double best_ade = 1e9;
     double best_fde = 1e9;
@@ -206,8 +207,8 @@ void calibrate_scenario(const sim::ScenarioConfig& scenario, Calibration& cal) {
         const auto it = frames[now + k].find(id);
         if (it != frames[now + k].end()) f.push_back(&it->second);
       }
-      const bool has_past = std::all_of(past.begin(), past.end(),
-                                        [&](const Frame* p) { return p->count(id) > 0; });
+      const bool has_past =
+          std::all_of(past.begin(), past.end(), [&](const Frame* p) { return p->count(id) > 0; });
       if (f.size() != kFutureSteps || !has_past) continue;
       tracks.push_back(track_of(past, id, now_ns));
       fut[id] = f;
@@ -247,14 +248,14 @@ MotionUncertainty fit(const Errors& e) {
 }
 
 void print(const char* what, const char* group, const Errors& e, const MotionUncertainty& m) {
-  std::cout << std::fixed << std::setprecision(2) << what << " " << group << " (n = "
-            << e.count[0] << ")\n  rms along:";
+  std::cout << std::fixed << std::setprecision(2) << what << " " << group << " (n = " << e.count[0]
+            << ")\n  rms along:";
   for (double v : e.rms(true)) std::cout << " " << v;
   std::cout << "\n  rms cross:";
   for (double v : e.rms(false)) std::cout << " " << v;
-  std::cout << std::setprecision(3) << "\n  fit along {" << m.along.s0_m << ", " << m.along.v_mps << ", "
-            << m.along.a_mps2 << "} cross {" << m.cross.s0_m << ", " << m.cross.v_mps << ", "
-            << m.cross.a_mps2 << "}\n";
+  std::cout << std::setprecision(3) << "\n  fit along {" << m.along.s0_m << ", " << m.along.v_mps
+            << ", " << m.along.a_mps2 << "} cross {" << m.cross.s0_m << ", " << m.cross.v_mps
+            << ", " << m.cross.a_mps2 << "}\n";
 }
 
 void print(const char* what, const Displacement& d) {
@@ -293,8 +294,10 @@ TEST(PredictionCalibration, ShippedSigmaModelsAreTheFitOnTheGeneratedScenarios) 
     print("cv", kGroupNames[g], cal.cv[g], cv_fit);
     print("map best mode", kGroupNames[g], cal.map_best[g], map_fit);
     ASSERT_GT(cal.cv[g].count[0], 50.0) << kGroupNames[g];
-    expect_close(shipped_cv[g]->along, cv_fit.along, std::string("cv.") + kGroupNames[g] + " along");
-    expect_close(shipped_cv[g]->cross, cv_fit.cross, std::string("cv.") + kGroupNames[g] + " cross");
+    expect_close(shipped_cv[g]->along, cv_fit.along,
+                 std::string("cv.") + kGroupNames[g] + " along");
+    expect_close(shipped_cv[g]->cross, cv_fit.cross,
+                 std::string("cv.") + kGroupNames[g] + " cross");
     expect_close(shipped_map[g]->along, map_fit.along,
                  std::string("map.") + kGroupNames[g] + "_mode along");
     expect_close(shipped_map[g]->cross, map_fit.cross,

@@ -32,8 +32,8 @@ msg::TrackedObject object_at(std::uint32_t id, msg::ObjectClass c, double x, dou
   o.vy_mps = speed * std::sin(h);
   for (int k = 4; k >= 0; --k) {
     const double t = -0.5 * k;
-    o.history.push_back({kStampNs - k * kHalfSecondNs, x + o.vx_mps * t, y + o.vy_mps * t, h,
-                         o.vx_mps, o.vy_mps});
+    o.history.push_back(
+        {kStampNs - k * kHalfSecondNs, x + o.vx_mps * t, y + o.vy_mps * t, h, o.vx_mps, o.vy_mps});
   }
   return o;
 }
@@ -90,7 +90,8 @@ PredictionResult predict(const std::vector<msg::TrackedObject>& objects, const m
 // Smallest distance from `p` to the centre lines of `lanes`.
 double distance_to(const map::LaneGraph& g, const std::vector<map::LaneId>& lanes, map::Point2 p) {
   double best = 1e9;
-  for (const map::LaneId id : lanes) best = std::min(best, g.lane(id)->centre.project(p).distance_m);
+  for (const map::LaneId id : lanes)
+    best = std::min(best, g.lane(id)->centre.project(p).distance_m);
   return best;
 }
 
@@ -154,9 +155,9 @@ TEST(MapPredictorTest, PedestrianOnACrosswalkGetsCrosswalkModesBothWays) {
   const double s = 3.0;
   const map::Point2 p = cw.centre.point_at(s);
   const double h = cw.centre.heading_at(s);
-  const PredictionResult r = predict(
-      {object_at(4, msg::ObjectClass::kPedestrian, p.x_m, p.y_m, h, 1.3)}, &layout.graph,
-      marginal_config());
+  const PredictionResult r =
+      predict({object_at(4, msg::ObjectClass::kPedestrian, p.x_m, p.y_m, h, 1.3)}, &layout.graph,
+              marginal_config());
   const auto& modes = r.set.objects.at(0).modes;
   bool forward = false;
   bool backward = false;
@@ -173,9 +174,8 @@ TEST(MapPredictorTest, PedestrianOnACrosswalkGetsCrosswalkModesBothWays) {
 }
 
 TEST(MapPredictorTest, ObjectAwayFromEveryLaneGetsOnlyTheFreeMotionMode) {
-  const PredictionResult r =
-      predict({object_at(2, msg::ObjectClass::kCar, 40.0, 40.0, 0.3, 5.0)}, &crossroad().graph,
-              marginal_config());
+  const PredictionResult r = predict({object_at(2, msg::ObjectClass::kCar, 40.0, 40.0, 0.3, 5.0)},
+                                     &crossroad().graph, marginal_config());
   ASSERT_EQ(r.set.objects.at(0).modes.size(), 1U);
   const msg::PredictedStep& last = r.set.objects[0].modes[0].steps.back();
   EXPECT_NEAR(last.x_m, 40.0 + 15.0 * std::cos(0.3), 1e-9);
@@ -194,7 +194,8 @@ TEST(MapPredictorTest, StopModeStopsAtTheStopLine) {
   for (const msg::PredictedMode& m : r.set.objects.at(0).modes) {
     const msg::PredictedStep& last = m.steps.back();
     const double front = approach.centre.project({last.x_m, last.y_m}).s_m + 2.3;
-    stops_at_line = stops_at_line || (last.speed_mps < 0.1 && std::abs(front - *approach.stop_line_s_m) < 0.5);
+    stops_at_line =
+        stops_at_line || (last.speed_mps < 0.1 && std::abs(front - *approach.stop_line_s_m) < 0.5);
   }
   EXPECT_TRUE(stops_at_line);
 }

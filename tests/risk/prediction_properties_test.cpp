@@ -53,7 +53,7 @@ std::vector<msg::TrackedObject> random_scene(std::uint64_t seed) {
   for (std::uint32_t id = 1; id <= 60; ++id) {
     const map::Lane& lane = lanes[pick(rng)];
     const double r = unit(rng);
-    const auto c = r < 0.1 ? msg::ObjectClass::kPedestrian
+    const auto c = r < 0.1   ? msg::ObjectClass::kPedestrian
                    : r < 0.2 ? msg::ObjectClass::kCyclist
                              : msg::ObjectClass::kCar;
     const double speed = unit(rng) < 0.2 ? 0.0 : 1.0 + 12.0 * unit(rng);
@@ -97,13 +97,15 @@ TEST_P(PredictorProperties, WeightsSumToOneAndJointModesAgree) {
   const auto& first = r.set.objects.front().modes;
   for (const msg::ObjectPrediction& o : r.set.objects) {
     ASSERT_EQ(o.modes.size(), first.size());
-    for (std::size_t j = 0; j < first.size(); ++j) EXPECT_DOUBLE_EQ(o.modes[j].weight, first[j].weight);
+    for (std::size_t j = 0; j < first.size(); ++j)
+      EXPECT_DOUBLE_EQ(o.modes[j].weight, first[j].weight);
   }
 }
 
 TEST_P(PredictorProperties, CovariancesArePositiveDefiniteAndStepsComplete) {
   auto objects = random_scene(8);
-  objects[3].covariance = {0.3, 0.05, 0.01, 0, 0.05, 0.2, 0, 0.01, 0.01, 0, 0.5, 0, 0, 0.01, 0, 0.4};
+  objects[3].covariance = {0.3,  0.05, 0.01, 0, 0.05, 0.2,  0, 0.01,
+                           0.01, 0,    0.5,  0, 0,    0.01, 0, 0.4};
   const PredictionResult r = make(GetParam())->predict(input_of(objects));
   for (const msg::ObjectPrediction& o : r.set.objects) {
     for (const msg::PredictedMode& m : o.modes) {
@@ -128,8 +130,8 @@ TEST_P(PredictorProperties, CovariancesArePositiveDefiniteAndStepsComplete) {
 
 TEST_P(PredictorProperties, StandingObjectIsPredictedStandingInEveryMode) {
   const auto& lane = *crossroad().graph.lane(7);  // south approach, at its stop line
-  for (const auto c : {msg::ObjectClass::kCar, msg::ObjectClass::kCyclist,
-                       msg::ObjectClass::kPedestrian}) {
+  for (const auto c :
+       {msg::ObjectClass::kCar, msg::ObjectClass::kCyclist, msg::ObjectClass::kPedestrian}) {
     const std::vector<msg::TrackedObject> objects = {
         on_lane(5, lane, *lane.stop_line_s_m - 2.5, 0.0, c)};
     const PredictionResult r = make(GetParam())->predict(input_of(objects));

@@ -40,7 +40,8 @@ std::vector<Candidate> crosswalk_candidates(const ObjectState& st, const map::La
       if (!route) continue;
       const double error = wrap_angle(st.heading_rad - route->heading_at(0.0));
       // A standing pedestrian's yaw says little about which way it will walk.
-      const double e = walking ? 0.5 * std::pow(error / (pc.sigma_heading_deg * kDegToRad), 2) : 0.0;
+      const double e =
+          walking ? 0.5 * std::pow(error / (pc.sigma_heading_deg * kDegToRad), 2) : 0.0;
       const double lateral = reverse ? -p.l_m : p.l_m;
       out.push_back({walk(*route, speed, lateral),
                      std::log(pc.prior_walk) - e / c.weights.temperature, &c.pedestrian_mode});

@@ -21,9 +21,9 @@ bool non_negative(double v) { return v >= 0.0 && std::isfinite(v); }
 
 std::optional<std::string> validate(const MotionUncertainty& m, const std::string& key) {
   const std::pair<const char*, double> fields[] = {
-      {"along_s0_m", m.along.s0_m},   {"along_v_mps", m.along.v_mps},
+      {"along_s0_m", m.along.s0_m},     {"along_v_mps", m.along.v_mps},
       {"along_a_mps2", m.along.a_mps2}, {"cross_s0_m", m.cross.s0_m},
-      {"cross_v_mps", m.cross.v_mps}, {"cross_a_mps2", m.cross.a_mps2}};
+      {"cross_v_mps", m.cross.v_mps},   {"cross_a_mps2", m.cross.a_mps2}};
   for (const auto& [name, value] : fields) {
     if (!non_negative(value)) return problem(key + "." + name, value, "finite and >= 0");
   }
@@ -32,8 +32,7 @@ std::optional<std::string> validate(const MotionUncertainty& m, const std::strin
 
 std::optional<std::string> validate(const CvConfig& c) {
   if (!non_negative(c.min_speed_for_heading_mps)) {
-    return problem("cv.min_speed_for_heading_mps", c.min_speed_for_heading_mps,
-                   "finite and >= 0");
+    return problem("cv.min_speed_for_heading_mps", c.min_speed_for_heading_mps, "finite and >= 0");
   }
   if (auto e = validate(c.vehicle, "cv.vehicle")) return e;
   if (auto e = validate(c.cyclist, "cv.cyclist")) return e;

@@ -39,7 +39,9 @@ class EgoFrame {
     const double dy = p.y - y_;
     return {c_ * dx + s_ * dy, -s_ * dx + c_ * dy};
   }
-  [[nodiscard]] Vec2 rotate_to_world(Vec2 d) const { return {c_ * d.x - s_ * d.y, s_ * d.x + c_ * d.y}; }
+  [[nodiscard]] Vec2 rotate_to_world(Vec2 d) const {
+    return {c_ * d.x - s_ * d.y, s_ * d.x + c_ * d.y};
+  }
   [[nodiscard]] double heading_to_world(double h) const { return wrap_angle(h + yaw_); }
   [[nodiscard]] double heading_to_ego(double h) const { return wrap_angle(h - yaw_); }
 
@@ -72,8 +74,8 @@ using WorldTrajectory = std::array<WorldStep, kFutureSteps>;
     const Vec2 p = frame.to_ego({w.x_m, w.y_m});
     const double heading = frame.heading_to_ego(w.heading_rad);
     const PlanarSigma sigma = step_sigma(model, t, heading, track_covariance);
-    mode.steps.push_back({t, p.x, p.y, sigma.sigma_x_m, sigma.sigma_y_m, sigma.rho, heading,
-                          w.speed_mps});
+    mode.steps.push_back(
+        {t, p.x, p.y, sigma.sigma_x_m, sigma.sigma_y_m, sigma.rho, heading, w.speed_mps});
   }
   return mode;
 }

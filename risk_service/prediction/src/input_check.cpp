@@ -31,15 +31,20 @@ std::optional<std::string> first_non_finite(std::uint32_t id, const std::string&
 std::optional<std::string> check_object(const msg::TrackedObject& o) {
   const msg::Box3& b = o.box;
   if (auto e = first_non_finite(o.track_id, "box.",
-                                {{"x_m", b.x_m}, {"y_m", b.y_m}, {"yaw_rad", b.yaw_rad},
-                                 {"length_m", b.length_m}, {"width_m", b.width_m}})) {
+                                {{"x_m", b.x_m},
+                                 {"y_m", b.y_m},
+                                 {"yaw_rad", b.yaw_rad},
+                                 {"length_m", b.length_m},
+                                 {"width_m", b.width_m}})) {
     return e;
   }
   if (!(b.length_m >= 0.0)) return describe(o.track_id, "box.length_m", b.length_m, ">= 0");
   if (!(b.width_m >= 0.0)) return describe(o.track_id, "box.width_m", b.width_m, ">= 0");
   if (auto e = first_non_finite(o.track_id, "",
-                                {{"vx_mps", o.vx_mps}, {"vy_mps", o.vy_mps},
-                                 {"ax_mps2", o.ax_mps2}, {"ay_mps2", o.ay_mps2},
+                                {{"vx_mps", o.vx_mps},
+                                 {"vy_mps", o.vy_mps},
+                                 {"ax_mps2", o.ax_mps2},
+                                 {"ay_mps2", o.ay_mps2},
                                  {"yaw_rate_radps", o.yaw_rate_radps}})) {
     return e;
   }
@@ -53,8 +58,11 @@ std::optional<std::string> check_object(const msg::TrackedObject& o) {
     const msg::TrackState& h = o.history[i];
     const std::string prefix = "history[" + std::to_string(i) + "].";
     if (auto e = first_non_finite(o.track_id, prefix,
-                                  {{"x_m", h.x_m}, {"y_m", h.y_m}, {"yaw_rad", h.yaw_rad},
-                                   {"vx_mps", h.vx_mps}, {"vy_mps", h.vy_mps}})) {
+                                  {{"x_m", h.x_m},
+                                   {"y_m", h.y_m},
+                                   {"yaw_rad", h.yaw_rad},
+                                   {"vx_mps", h.vx_mps},
+                                   {"vy_mps", h.vy_mps}})) {
       return e;
     }
   }

@@ -37,8 +37,8 @@ std::vector<LaneMatch> match_lanes(const ObjectState& st, const map::LaneGraph& 
   std::erase_if(out, [&](const LaneMatch& m) {
     if (m.lane->centre.length_m() - m.projection.s_m > kHandOverM) return false;
     return std::any_of(out.begin(), out.end(), [&](const LaneMatch& other) {
-      return std::find(m.lane->successors.begin(), m.lane->successors.end(),
-                       other.lane->id) != m.lane->successors.end();
+      return std::find(m.lane->successors.begin(), m.lane->successors.end(), other.lane->id) !=
+             m.lane->successors.end();
     });
   });
   return out;
@@ -127,12 +127,13 @@ std::vector<Candidate> lane_candidates(const ObjectState& st, const map::LaneGra
     for (const map::LanePath& path : graph.reachable_paths(m.lane->id, m.projection.s_m, reach)) {
       const auto route = Route::from_lanes(graph, path, m.projection.s_m);
       if (!route) continue;
-      const SpeedProfile profiles[] = {keep_profile(st.speed_mps),
-                                       cruise_profile(*route, st.speed_mps, target, c.speed),
-                                       stop_profile(*route, st.speed_mps, st.half_length_m, c.speed)};
+      const SpeedProfile profiles[] = {
+          keep_profile(st.speed_mps), cruise_profile(*route, st.speed_mps, target, c.speed),
+          stop_profile(*route, st.speed_mps, st.half_length_m, c.speed)};
       for (const SpeedProfile& p : profiles) {
         double e = lane_e;
-        if (st.accel_mps2) e += 0.5 * square((*st.accel_mps2 - p.initial_accel_mps2) / w.sigma_accel_mps2);
+        if (st.accel_mps2)
+          e += 0.5 * square((*st.accel_mps2 - p.initial_accel_mps2) / w.sigma_accel_mps2);
         const double prior = turn_prior(route->turn(), w) * profile_prior(p.kind, w);
         out.push_back({follow(*route, p, m.projection.l_m, decay),
                        std::log(prior) - e / w.temperature, model});

@@ -80,10 +80,9 @@ bool close_everywhere(const WorldTrajectory& a, const WorldTrajectory& b, double
 // are kept and renormalised.
 std::vector<WeightedTrajectory> select_modes(std::vector<WeightedTrajectory> all, int max_modes,
                                              double merge_distance_m) {
-  std::stable_sort(all.begin(), all.end(), [](const WeightedTrajectory& a,
-                                              const WeightedTrajectory& b) {
-    return a.weight > b.weight;
-  });
+  std::stable_sort(
+      all.begin(), all.end(),
+      [](const WeightedTrajectory& a, const WeightedTrajectory& b) { return a.weight > b.weight; });
   std::vector<WeightedTrajectory> kept;
   for (const WeightedTrajectory& m : all) {
     auto twin = std::find_if(kept.begin(), kept.end(), [&](const WeightedTrajectory& k) {
@@ -96,13 +95,14 @@ std::vector<WeightedTrajectory> select_modes(std::vector<WeightedTrajectory> all
     }
   }
   // Merging can reorder the weights.
-  std::stable_sort(kept.begin(), kept.end(), [](const WeightedTrajectory& a,
-                                                const WeightedTrajectory& b) {
-    return a.weight > b.weight;
-  });
-  if (kept.size() > static_cast<std::size_t>(max_modes)) kept.resize(static_cast<std::size_t>(max_modes));
-  const double total = std::accumulate(kept.begin(), kept.end(), 0.0,
-                                       [](double s, const WeightedTrajectory& m) { return s + m.weight; });
+  std::stable_sort(
+      kept.begin(), kept.end(),
+      [](const WeightedTrajectory& a, const WeightedTrajectory& b) { return a.weight > b.weight; });
+  if (kept.size() > static_cast<std::size_t>(max_modes))
+    kept.resize(static_cast<std::size_t>(max_modes));
+  const double total =
+      std::accumulate(kept.begin(), kept.end(), 0.0,
+                      [](double s, const WeightedTrajectory& m) { return s + m.weight; });
   for (WeightedTrajectory& m : kept) m.weight /= total;
   return kept;
 }
@@ -133,8 +133,10 @@ std::optional<std::string> validate(const MapConfig& c) {
   if (!non_negative(c.stationary_speed_mps)) {
     return problem("stationary_speed_mps", c.stationary_speed_mps, "finite and >= 0");
   }
-  if (!non_negative(c.lateral_decay_s)) return problem("lateral_decay_s", c.lateral_decay_s, "finite and >= 0");
-  if (!non_negative(c.merge_distance_m)) return problem("merge_distance_m", c.merge_distance_m, "finite and >= 0");
+  if (!non_negative(c.lateral_decay_s))
+    return problem("lateral_decay_s", c.lateral_decay_s, "finite and >= 0");
+  if (!non_negative(c.merge_distance_m))
+    return problem("merge_distance_m", c.merge_distance_m, "finite and >= 0");
   if (!positive(c.lane_match.max_distance_m)) {
     return problem("lane_match.max_distance_m", c.lane_match.max_distance_m, "> 0");
   }
@@ -164,9 +166,12 @@ std::optional<std::string> validate(const MapConfig& c) {
   }
   const ModeWeightConfig& w = c.weights;
   const std::pair<const char*, double> priors[] = {
-      {"weights.prior_straight", w.prior_straight}, {"weights.prior_left", w.prior_left},
-      {"weights.prior_right", w.prior_right},       {"weights.prior_keep", w.prior_keep},
-      {"weights.prior_cruise", w.prior_cruise},     {"weights.prior_stop", w.prior_stop},
+      {"weights.prior_straight", w.prior_straight},
+      {"weights.prior_left", w.prior_left},
+      {"weights.prior_right", w.prior_right},
+      {"weights.prior_keep", w.prior_keep},
+      {"weights.prior_cruise", w.prior_cruise},
+      {"weights.prior_stop", w.prior_stop},
       {"pedestrian.prior_walk", c.pedestrian.prior_walk},
       {"pedestrian.prior_stay", c.pedestrian.prior_stay}};
   for (const auto& [key, value] : priors) {
@@ -202,11 +207,11 @@ PredictionResult MapPredictor::predict(const PredictionInput& input) {
       append_error(result.error, *bad);
       continue;
     }
-    const ObjectState st = detail::make_object_state(
-        o, input.stamp_ns, frame, config_.free_motion.min_speed_for_heading_mps);
+    const ObjectState st = detail::make_object_state(o, input.stamp_ns, frame,
+                                                     config_.free_motion.min_speed_for_heading_mps);
     const bool standing = st.speed_mps < config_.stationary_speed_mps;
-    const bool may_start = st.group == ClassGroup::kPedestrian &&
-                           config_.pedestrian.start_from_standstill;
+    const bool may_start =
+        st.group == ClassGroup::kPedestrian && config_.pedestrian.start_from_standstill;
     std::vector<WeightedTrajectory> all;
     if (standing && !may_start) {
       all.push_back({detail::standing_trajectory(st), 1.0, &mode_uncertainty(st.group, config_)});
@@ -220,7 +225,8 @@ PredictionResult MapPredictor::predict(const PredictionInput& input) {
     msg::ObjectPrediction pred{o.track_id, o.object_class, {}};
     for (const WeightedTrajectory& m :
          select_modes(std::move(all), config_.max_modes, config_.merge_distance_m)) {
-      pred.modes.push_back(detail::to_mode(m.trajectory, m.weight, *m.uncertainty, o.covariance, frame));
+      pred.modes.push_back(
+          detail::to_mode(m.trajectory, m.weight, *m.uncertainty, o.covariance, frame));
     }
     scene.push_back({std::move(pred), o.box.length_m, o.box.width_m});
   }

@@ -96,8 +96,8 @@ PlanarSigma step_sigma(const MotionUncertainty& model, double t_s, double headin
   const double t = t_s;
   const double txx = p[0] + t * (p[2] + p[8]) + t * t * p[10];
   const double tyy = p[5] + t * (p[7] + p[13]) + t * t * p[15];
-  const double txy = 0.5 * ((p[1] + p[4]) + t * (p[3] + p[9] + p[6] + p[12]) +
-                            t * t * (p[11] + p[14]));
+  const double txy =
+      0.5 * ((p[1] + p[4]) + t * (p[3] + p[9] + p[6] + p[12]) + t * t * (p[11] + p[14]));
   PlanarSigma out;
   if (to_planar(mxx + txx, myy + tyy, mxy + txy, out)) return out;
   return motion;

@@ -47,7 +47,8 @@ ObjectState make_object_state(const msg::TrackedObject& o, std::int64_t stamp_ns
   }
   for (const msg::TrackState& h : o.history) {
     const double age = static_cast<double>(stamp_ns - h.stamp_ns) / kNsPerS;
-    if (age > 0.0 && age <= kLookBackS + 0.01) s.recent_positions.push_back(frame.to_world({h.x_m, h.y_m}));
+    if (age > 0.0 && age <= kLookBackS + 0.01)
+      s.recent_positions.push_back(frame.to_world({h.x_m, h.y_m}));
   }
   return s;
 }

@@ -25,8 +25,8 @@ struct ObjectState {
 };
 
 /// Builds the world-frame state of a valid object observed at `stamp_ns`.
-[[nodiscard]] ObjectState make_object_state(const msg::TrackedObject& object,
-                                            std::int64_t stamp_ns, const EgoFrame& frame,
+[[nodiscard]] ObjectState make_object_state(const msg::TrackedObject& object, std::int64_t stamp_ns,
+                                            const EgoFrame& frame,
                                             double min_speed_for_heading_mps);
 
 }  // namespace cooperrisk::prediction::detail

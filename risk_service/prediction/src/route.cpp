@@ -27,8 +27,8 @@ Route::Route(map::Polyline line, std::optional<double> stop_s, map::TurnType tur
   for (double s = 0.0; s <= line_.length_m(); s += kCurvatureStepM) {
     const double a = line_.heading_at(std::max(0.0, s - kCurvatureWindowM));
     const double b = line_.heading_at(std::min(line_.length_m(), s + kCurvatureWindowM));
-    const double span = std::min(line_.length_m(), s + kCurvatureWindowM) -
-                        std::max(0.0, s - kCurvatureWindowM);
+    const double span =
+        std::min(line_.length_m(), s + kCurvatureWindowM) - std::max(0.0, s - kCurvatureWindowM);
     if (span > 0.0) curvature_.emplace_back(s, std::abs(wrap_angle(b - a)) / span);
   }
 }
@@ -93,8 +93,7 @@ Vec2 Route::offset_point(double s_m, double lateral_m) const {
   return {p.x - lateral_m * std::sin(h), p.y + lateral_m * std::cos(h)};
 }
 
-double Route::curve_speed_envelope(double s_m, double lateral_accel_mps2,
-                                   double decel_mps2) const {
+double Route::curve_speed_envelope(double s_m, double lateral_accel_mps2, double decel_mps2) const {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& [s, kappa] : curvature_) {
     if (s + kCurvatureStepM < s_m || kappa < 1e-4) continue;

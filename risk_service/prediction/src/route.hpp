@@ -16,8 +16,7 @@ class Route {
   /// The path's lanes joined, starting at arc length `start_s_m` of its first lane.
   /// nullopt when the geometry degenerates (less than 0.1 m left).
   [[nodiscard]] static std::optional<Route> from_lanes(const map::LaneGraph& graph,
-                                                       const map::LanePath& path,
-                                                       double start_s_m);
+                                                       const map::LanePath& path, double start_s_m);
   /// A polyline walked from arc length `start_s_m`, forwards or (reverse) backwards.
   [[nodiscard]] static std::optional<Route> from_polyline(const map::Polyline& line,
                                                           double start_s_m, bool reverse);

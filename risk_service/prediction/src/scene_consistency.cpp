@@ -17,7 +17,9 @@ struct PairConflicts {
   std::size_t k = 0;
   std::size_t modes_k = 0;
   std::vector<char> conflict;
-  [[nodiscard]] bool at(std::size_t a, std::size_t b) const { return conflict[a * modes_k + b] != 0; }
+  [[nodiscard]] bool at(std::size_t a, std::size_t b) const {
+    return conflict[a * modes_k + b] != 0;
+  }
 };
 
 double radius(const SceneObject& o) { return 0.5 * std::hypot(o.length_m, o.width_m); }
@@ -62,8 +64,8 @@ msg::Box3 box_of(const StepPose& p, double length_m, double width_m) {
 }
 
 // The TOR overlap rule at one step (intersection area > 0), with cheap rejections first.
-bool step_overlap(const StepPose& p, double la, double wa, const StepPose& q, double lb,
-                  double wb, double reach) {
+bool step_overlap(const StepPose& p, double la, double wa, const StepPose& q, double lb, double wb,
+                  double reach) {
   const double dx = p.x - q.x;
   const double dy = p.y - q.y;
   if (dx * dx + dy * dy > reach * reach || separated(p, la, wa, q, lb, wb)) return false;

@@ -138,7 +138,8 @@ struct PedestrianConfig {
 
   template <class V>
   void visit_config(V& v) {
-    v("crosswalk_margin_m", crosswalk_margin_m, "distance beyond a crosswalk's area that counts [m]");
+    v("crosswalk_margin_m", crosswalk_margin_m,
+      "distance beyond a crosswalk's area that counts [m]");
     v("walking_speed_mps", walking_speed_mps, "speed of a standing pedestrian who starts [m/s]");
     v("sigma_heading_deg", sigma_heading_deg, "heading scale of the crosswalk direction [deg]");
     v("prior_walk", prior_walk, "prior of walking along a crosswalk");

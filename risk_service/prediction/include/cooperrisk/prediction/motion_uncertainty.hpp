@@ -62,8 +62,7 @@ struct PlanarSigma {
 /// tracker's 4x4 row-major covariance over (x, y, vx, vy) in the same frame (zeros from
 /// ground truth). A track covariance that would make the sum indefinite (not a
 /// covariance) is ignored.
-[[nodiscard]] PlanarSigma step_sigma(const MotionUncertainty& model, double t_s,
-                                     double heading_rad,
+[[nodiscard]] PlanarSigma step_sigma(const MotionUncertainty& model, double t_s, double heading_rad,
                                      const std::array<double, 16>& track_covariance);
 
 /// Least-squares fit of SigmaModel to RMS errors `rms_m[k]` measured at `t_s[k]`:
@@ -71,6 +70,7 @@ struct PlanarSigma {
 /// count as much as long ones) over s0^2, v^2, a^2 >= 0 (every subset of active terms
 /// is solved and the best non-negative one kept). Entries with rms <= 0 are ignored;
 /// fewer than one usable entry gives a zero model.
-[[nodiscard]] SigmaModel fit_sigma_model(std::span<const double> t_s, std::span<const double> rms_m);
+[[nodiscard]] SigmaModel fit_sigma_model(std::span<const double> t_s,
+                                         std::span<const double> rms_m);
 
 }  // namespace cooperrisk::prediction
