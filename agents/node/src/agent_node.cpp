@@ -96,7 +96,8 @@ AgentNode::AgentNode(bus::Bus& bus, const AgentNodeConfig& config,
   if (config.detector == DetectorKind::kPcl) {
     pcl_.emplace(config.pcl);
   } else {
-    DetectorModelConfig m = config.model;
+    DetectorModelConfig m = config.model.value_or(
+        kind_ == msg::AgentKind::kRsu ? DetectorModelConfig::roadside() : DetectorModelConfig{});
     m.seed ^= stable_hash(config.agent_id);
     model_.emplace(m);
   }
@@ -130,6 +131,9 @@ std::vector<msg::Detection> AgentNode::detect(const sim::LidarScene& scene,
   world_from_sensor_t.translation = {world_from_sensor.translation.x,
                                      world_from_sensor.translation.y,
                                      world_from_sensor.translation.z};
+  // Partly hidden participants (9 sample rays, sim/lidar_visibility.hpp): the model's
+  // detection odds and box errors depend on it, as calibrated against the PCL detector.
+  sim::participant_visibility(scene, world_from_sensor, lidar_config_, visibility_);
   std::vector<VisibleObject> visible;
   for (std::size_t i = 0; i < scene.participants.size(); ++i) {
     const sim::ParticipantBox& p = scene.participants[i];
@@ -137,9 +141,7 @@ std::vector<msg::Detection> AgentNode::detect(const sim::LidarScene& scene,
     const msg::Box3 box = geometry::box_to_child(world_box, world_from_sensor_t);
     if (std::hypot(box.x_m, box.y_m) > lidar_config_.max_range_m) continue;
     const std::uint32_t points = scan.participant_points[i];
-    // Sparse views already lower the model's detection odds through the point count; the
-    // occlusion flag (partly hidden) is not computed, so it stays false.
-    visible.push_back({participant_class_[i], box, points, false});
+    visible.push_back({participant_class_[i], box, points, visibility_[i].occluded()});
   }
   ModelDetections out;
   model_->detect(visible, out, error);

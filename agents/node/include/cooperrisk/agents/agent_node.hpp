@@ -28,6 +28,7 @@
 #include "cooperrisk/agents/v2x_link.hpp"
 #include "cooperrisk/bus/bus.hpp"
 #include "cooperrisk/sim/lidar.hpp"
+#include "cooperrisk/sim/lidar_visibility.hpp"
 #include "cooperrisk/sim/scenario.hpp"
 
 namespace cooperrisk::agents {
@@ -55,7 +56,9 @@ struct AgentNodeConfig {
   /// its mast, pitched down). An RSU's mount height is always its mast height.
   std::optional<sim::LidarConfig> lidar;
   LidarDetectorConfig pcl;
-  DetectorModelConfig model;
+  /// The detector error model; empty = the calibrated preset of the agent's kind
+  /// (DetectorModelConfig{} for a CAV, DetectorModelConfig::roadside() for an RSU).
+  std::optional<DetectorModelConfig> model;
   /// The V2X link of this agent's shared stream.
   LinkConfig link;
   LinkTiming timing = LinkTiming::kSim;
@@ -67,7 +70,7 @@ struct AgentNodeConfig {
     v("detector", detector, "pcl (LiDAR point clustering) or model (detector error model)");
     v("lidar", lidar, "LiDAR settings; null = the preset of the agent's kind");
     v("pcl", pcl, "PCL detector settings");
-    v("model", model, "detector error model settings");
+    v("model", model, "detector error model settings; null = the preset of the agent's kind");
     v("link", link, "V2X link of the shared stream (latency, loss, pose noise)");
     v("timing", timing,
       "sim (frames released on the sim-time ticks) or wall (held back in real time)");
@@ -135,8 +138,9 @@ class AgentNode {
   std::optional<DetectorErrorModel> model_;
   V2xLink link_;
   std::mt19937_64 lidar_rng_;
-  sim::LidarScan scan_;                              // reused between ticks
-  std::vector<msg::ObjectClass> participant_class_;  // of the scene's participants
+  sim::LidarScan scan_;                                 // reused between ticks
+  std::vector<msg::ObjectClass> participant_class_;     // of the scene's participants
+  std::vector<sim::ParticipantVisibility> visibility_;  // model: occlusion, reused
   std::uint32_t sequence_ = 0;
   std::optional<std::uint64_t> last_tick_;
   // Wall timing: data stamp minus steady-clock time at the last processed tick.
