@@ -11,3 +11,16 @@ target_compile_definitions(fusion_pipeline_test PRIVATE
   COOPERRISK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 cooperrisk_add_gtest(fusion_node_test SOURCES fusion_node_test.cpp
                      LIBRARIES cooperrisk_fusion_node cooperrisk_world cooperrisk_core LABELS unit)
+
+if(COOPERRISK_BUILD_BENCHMARKS)
+  # The delay / pose-noise sweep (numbers in docs/performance.md); a one-point smoke run.
+  add_executable(cooperrisk_fusion_sweep ${PROJECT_SOURCE_DIR}/tests/bench/fusion_sweep.cpp)
+  target_link_libraries(cooperrisk_fusion_sweep PRIVATE cooperrisk_fusion_node cooperrisk_agent_node
+                        cooperrisk_world cooperrisk_metrics cooperrisk_geometry cooperrisk_core
+                        cooperrisk_warnings)
+  target_compile_definitions(cooperrisk_fusion_sweep PRIVATE
+    COOPERRISK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+  add_test(NAME bench_fusion_sweep_smoke
+           COMMAND cooperrisk_fusion_sweep --duration 2.5 --points 1)
+  set_tests_properties(bench_fusion_sweep_smoke PROPERTIES LABELS unit)
+endif()
