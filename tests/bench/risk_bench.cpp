@@ -46,8 +46,8 @@ msg::PredictionSet dense_scene() {
       const double h = h0 + 0.12 * (j - 2.5);
       for (int k = 1; k <= 6; ++k) {
         const double t = 0.5 * k;
-        mode.steps.push_back({t, x0 + v * t * std::cos(h), y0 + v * t * std::sin(h),
-                              0.3 + 0.35 * t, 0.25 + 0.2 * t, 0.2, h, v});
+        mode.steps.push_back({t, x0 + v * t * std::cos(h), y0 + v * t * std::sin(h), 0.3 + 0.35 * t,
+                              0.25 + 0.2 * t, 0.2, h, v});
       }
       object.modes.push_back(mode);
     }

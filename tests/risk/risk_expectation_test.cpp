@@ -30,18 +30,18 @@ std::vector<Case> cases() {
   return {
       {"at_centre", {0.0, 0.0, 0.0, 8.0}, gaussian(0.0, 0.0, 1.0, 0.6, 0.3, 0.2, 5.0), 1'200'000},
       {"one_sigma", {1.0, 0.5, 0.1, 9.0}, gaussian(0.0, 0.0, 1.0, 0.6, 0.3, 0.4, 6.0), 1'500'000},
-      {"near_wide", {2.0, -1.0, 0.0, 4.0}, gaussian(0.5, 0.0, 3.0, 2.0, -0.5, 1.0, 3.0),
-       4'000'000},
+      {"near_wide", {2.0, -1.0, 0.0, 4.0}, gaussian(0.5, 0.0, 3.0, 2.0, -0.5, 1.0, 3.0), 4'000'000},
       {"ahead_10m", {12.0, 2.0, 0.2, 10.0}, gaussian(2.0, 1.0, 0.8, 0.4, 0.6, 0.0, 2.0), 200'000},
-      {"far_40m", {-30.0, 25.0, 1.0, 7.0}, gaussian(4.0, 0.0, 1.5, 1.5, 0.0, 2.5, 9.0, 4500),
+      {"far_40m",
+       {-30.0, 25.0, 1.0, 7.0},
+       gaussian(4.0, 0.0, 1.5, 1.5, 0.0, 2.5, 9.0, 4500),
        200'000},
       {"tight", {0.3, 0.2, 0.0, 6.0}, gaussian(0.0, 0.0, 0.05, 0.05, 0.0, 0.0, 6.0, 70), 200'000}};
 }
 
 // The scaled distance that defines "away from the source" for the fast method:
 // q = |z| / sqrt(lambda_max(S_z) + eps^2), z = W Delta (README.md, accuracy).
-double scaled_distance(const RiskField& field, const EgoState& ego,
-                       const GaussianParticipant& p) {
+double scaled_distance(const RiskField& field, const EgoState& ego, const GaussianParticipant& p) {
   const RiskFieldConfig& c = field.config();
   const double dv = field.severity_delta_v(ego, p.heading_rad, p.speed_mps, p.mass_kg);
   const double a = std::sqrt(c.c2) * std::exp(-c.c3 * dv);
@@ -134,10 +134,9 @@ void expect_gradient_matches_differences(const RiskField& field, const EgoState&
         {ego.x_m + dx, ego.y_m + dy, ego.heading_rad + dh, ego.speed_mps + dv}, p);
   };
   const double h = 1e-5;
-  const double fd[4] = {(at(h, 0, 0, 0) - at(-h, 0, 0, 0)) / (2 * h),
-                        (at(0, h, 0, 0) - at(0, -h, 0, 0)) / (2 * h),
-                        (at(0, 0, h, 0) - at(0, 0, -h, 0)) / (2 * h),
-                        (at(0, 0, 0, h) - at(0, 0, 0, -h)) / (2 * h)};
+  const double fd[4] = {
+      (at(h, 0, 0, 0) - at(-h, 0, 0, 0)) / (2 * h), (at(0, h, 0, 0) - at(0, -h, 0, 0)) / (2 * h),
+      (at(0, 0, h, 0) - at(0, 0, -h, 0)) / (2 * h), (at(0, 0, 0, h) - at(0, 0, 0, -h)) / (2 * h)};
   const double analytic[4] = {g.d_x, g.d_y, g.d_heading, g.d_speed};
   const char* names[4] = {"x", "y", "heading", "speed"};
   for (int i = 0; i < 4; ++i) {
@@ -155,7 +154,8 @@ TEST(RiskExpectationTest, GradientsMatchCentralDifferences) {
         RiskFieldConfig c = with_method(method, form);
         c.severity = severity;
         const RiskField field(c);
-        for (const Case& k : cases()) expect_gradient_matches_differences(field, k.ego, k.participant, k.name);
+        for (const Case& k : cases())
+          expect_gradient_matches_differences(field, k.ego, k.participant, k.name);
       }
     }
   }
@@ -169,8 +169,7 @@ msg::PredictionSet one_object(double weight = 1.0) {
   object.object_class = msg::ObjectClass::kCar;
   msg::PredictedMode mode;
   mode.weight = weight;
-  mode.steps = {{0.5, 5.0, 1.0, 0.4, 0.3, 0.1, 0.0, 4.0},
-                {1.0, 7.0, 1.5, 0.8, 0.5, 0.2, 0.2, 5.0}};
+  mode.steps = {{0.5, 5.0, 1.0, 0.4, 0.3, 0.1, 0.0, 4.0}, {1.0, 7.0, 1.5, 0.8, 0.5, 0.2, 0.2, 5.0}};
   object.modes = {mode};
   set.objects = {object};
   return set;
@@ -213,9 +212,11 @@ TEST(RiskQueryTest, SumsWeightedModesAndItsGradientMatchesDifferences) {
     EXPECT_NEAR(g.value, expected, 1e-12 * expected);
     const double h = 1e-5;
     const double fd_x = (query.value({ego.x_m + h, ego.y_m, 0.3, 7.0}, 0.8) -
-                         query.value({ego.x_m - h, ego.y_m, 0.3, 7.0}, 0.8)) / (2 * h);
+                         query.value({ego.x_m - h, ego.y_m, 0.3, 7.0}, 0.8)) /
+                        (2 * h);
     const double fd_v = (query.value({ego.x_m, ego.y_m, 0.3, 7.0 + h}, 0.8) -
-                         query.value({ego.x_m, ego.y_m, 0.3, 7.0 - h}, 0.8)) / (2 * h);
+                         query.value({ego.x_m, ego.y_m, 0.3, 7.0 - h}, 0.8)) /
+                        (2 * h);
     EXPECT_NEAR(g.d_x, fd_x, 2e-5 * std::abs(fd_x) + 1e-7);
     EXPECT_NEAR(g.d_speed, fd_v, 2e-5 * std::abs(fd_v) + 1e-7);
   }

@@ -1,11 +1,12 @@
 // The deterministic field (Eq. 4-9), the masses and the config checks.
+#include "cooperrisk/risk/risk_field.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "cooperrisk/risk/risk_config.hpp"
-#include "cooperrisk/risk/risk_field.hpp"
 
 namespace cooperrisk::risk {
 namespace {
@@ -29,8 +30,9 @@ TEST(RiskConfigTest, ProblemsNameTheKey) {
   EXPECT_EQ(validate(c), "risk.softening_m = nan, expected finite and > 0");
   RiskMapConfig m;
   m.step_times_s = {0.0, 1.0, 1.0};
-  EXPECT_EQ(validate(m), "risk_map.step_times_s[2] = 1, expected in [0, 3600] and above the "
-                         "previous time");
+  EXPECT_EQ(validate(m),
+            "risk_map.step_times_s[2] = 1, expected in [0, 3600] and above the "
+            "previous time");
   m = {};
   m.truncation_fraction = 1.0;
   EXPECT_EQ(validate(m), "risk_map.truncation_fraction = 1, expected in [0, 1)");
@@ -79,9 +81,8 @@ TEST(RiskFieldTest, PaperExposureRotatesEachPositionByItsHeading) {
   EXPECT_NEAR(e.dl_m, l_star - l0, 1e-12);
   // Eq. 4 with the softening.
   const double dv = field.severity_delta_v(ego, p.heading_rad, p.speed_mps, p.mass_kg);
-  const double expected = (dv * dv + 9.0) /
-                          std::sqrt(std::pow(e.ds_m / std::exp(0.1 * dv), 2) +
-                                    6.25 * e.dl_m * e.dl_m + 1.0);
+  const double expected = (dv * dv + 9.0) / std::sqrt(std::pow(e.ds_m / std::exp(0.1 * dv), 2) +
+                                                      6.25 * e.dl_m * e.dl_m + 1.0);
   EXPECT_NEAR(field.value(ego, p), expected, 1e-12);
 }
 
@@ -95,9 +96,8 @@ TEST(RiskFieldTest, ObjectFrameExposureIsTranslationInvariant) {
   const EgoState ego_moved{33.0, -8.0, 0.3, 5.0};
   EXPECT_NEAR(field.value(ego, p), field.value(ego_moved, moved), 1e-12);
   // In the object's frame: 2 m ahead of it is (ds, dl) = (2, 0).
-  const ExposureOffset e = field.exposure({p.x_m + 2 * std::cos(1.1), p.y_m + 2 * std::sin(1.1),
-                                           0, 0},
-                                          p);
+  const ExposureOffset e =
+      field.exposure({p.x_m + 2 * std::cos(1.1), p.y_m + 2 * std::sin(1.1), 0, 0}, p);
   EXPECT_NEAR(e.ds_m, 2.0, 1e-12);
   EXPECT_NEAR(e.dl_m, 0.0, 1e-12);
 }

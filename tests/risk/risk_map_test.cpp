@@ -44,8 +44,8 @@ msg::PredictionSet random_scene(int objects, int modes, std::uint64_t seed) {
   msg::PredictionSet set;
   set.ego_id = "cav1";
   for (int i = 0; i < objects; ++i) {
-    set.objects.push_back(moving_object(static_cast<std::uint32_t>(i), x(rng), y(rng),
-                                        heading(rng), speed(rng), modes));
+    set.objects.push_back(moving_object(static_cast<std::uint32_t>(i), x(rng), y(rng), heading(rng),
+                                        speed(rng), modes));
   }
   return set;
 }
@@ -144,8 +144,7 @@ TEST(RiskMapTest, UntruncatedMapMatchesTheStraightforwardOneOnAnyThreadCount) {
   RiskMapBuilder dual(field_config, two);
   const std::vector<float> a = single.fill(tracks, kEgo);
   EXPECT_EQ(dual.fill(tracks, kEgo), a);  // bit-identical: same summation order per cell
-  const std::vector<double> reference =
-      reference_risk_grid(single.field(), one, tracks, kEgo);
+  const std::vector<double> reference = reference_risk_grid(single.field(), one, tracks, kEgo);
   ASSERT_EQ(reference.size(), a.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_NEAR(a[i], reference[i], 1e-5 * reference[i]) << "cell " << i;

@@ -26,8 +26,8 @@ struct ZSpaceResult {
 //
 // The gradient is that of the quadrature sum itself, L(m, S) included, so that it is
 // consistent with the value to rounding (an optimizer sees one smooth function).
-ZSpaceResult integrate_z(Vec2 m, const Sym2& s, double eps,
-                         const RiskField::QuadratureRule& rule, bool with_gradient) {
+ZSpaceResult integrate_z(Vec2 m, const Sym2& s, double eps, const RiskField::QuadratureRule& rule,
+                         bool with_gradient) {
   const double scale = std::sqrt(m.x * m.x + m.y * m.y + s.xx + s.yy + eps * eps);
   ZSpaceResult out;
   double d_scale = 0.0;  // d(sum) / dL

@@ -14,8 +14,8 @@
 namespace cooperrisk::risk::detail {
 
 COOPERRISK_RISK_CLONES
-void accumulate_inverse_distance_row(float* acc, int n, float z0x, float z0y, float gx,
-                                     float gy, float eps2, float gain) {
+void accumulate_inverse_distance_row(float* acc, int n, float z0x, float z0y, float gx, float gy,
+                                     float eps2, float gain) {
   for (int i = 0; i < n; ++i) {
     const float zx = z0x + static_cast<float>(i) * gx;
     const float zy = z0y + static_cast<float>(i) * gy;

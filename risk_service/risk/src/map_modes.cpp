@@ -62,8 +62,7 @@ double near_radius(const Reach& r, const Sym2& s, double tau, double eps) {
 }
 
 // The z map of the mode: z(p) = W (d + D p) with the ego's offset setup at the origin.
-MapMode make_mode(const RiskField& field, const ModeTrack& track, const EgoState& ego,
-                  double t_s) {
+MapMode make_mode(const RiskField& field, const ModeTrack& track, const EgoState& ego, double t_s) {
   const EgoState at_origin{0.0, 0.0, ego.heading_rad, ego.speed_mps};
   const Setup s = make_setup(field.config(), at_origin, track.at(t_s));
   MapMode mode;
@@ -105,8 +104,8 @@ void set_rows(MapMode& mode, const GridGeometry& grid) {
 }  // namespace
 
 std::vector<MapMode> prepare_map_modes(const RiskField& field, const ModeTracks& tracks,
-                                       const EgoState& ego, double t_s,
-                                       double truncation_fraction, const GridGeometry& grid) {
+                                       const EgoState& ego, double t_s, double truncation_fraction,
+                                       const GridGeometry& grid) {
   const double eps = field.config().softening_m;
   std::vector<MapMode> modes;
   modes.reserve(tracks.modes.size());

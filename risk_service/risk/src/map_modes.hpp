@@ -43,9 +43,8 @@ struct GridGeometry {
 
 /// Every mode of `tracks` at `t_s` for an ego with `ego`'s heading and speed.
 [[nodiscard]] std::vector<MapMode> prepare_map_modes(const RiskField& field,
-                                                     const ModeTracks& tracks,
-                                                     const EgoState& ego, double t_s,
-                                                     double truncation_fraction,
+                                                     const ModeTracks& tracks, const EgoState& ego,
+                                                     double t_s, double truncation_fraction,
                                                      const GridGeometry& grid);
 
 /// Columns [begin, end) of a row whose cells may lie within `radius` of the mode centre

@@ -22,9 +22,10 @@ std::string describe(const msg::ObjectPrediction& object, std::size_t object_ind
 }
 
 std::optional<std::string> check_step(const msg::PredictedStep& step, double previous_t) {
-  const std::pair<const char*, double> finite_fields[] = {
-      {"x_m", step.x_m}, {"y_m", step.y_m}, {"heading_rad", step.heading_rad},
-      {"speed_mps", step.speed_mps}};
+  const std::pair<const char*, double> finite_fields[] = {{"x_m", step.x_m},
+                                                          {"y_m", step.y_m},
+                                                          {"heading_rad", step.heading_rad},
+                                                          {"speed_mps", step.speed_mps}};
   std::ostringstream s;
   if (!(std::isfinite(step.t_s) && step.t_s >= 0.0 && step.t_s > previous_t)) {
     s << "t_s = " << step.t_s << ", expected finite, >= 0 and above the previous step";
@@ -84,9 +85,10 @@ GaussianParticipant step_state(const msg::PredictedStep& s, double mass_kg) {
 // The current state: the first step moved back over its own time at constant velocity.
 TrackStep current_step(const msg::PredictedStep& first, double mass_kg, double sigma_m) {
   const double back = first.t_s * first.speed_mps;
-  GaussianParticipant state = gaussian_from_sigmas(
-      first.x_m - back * std::cos(first.heading_rad), first.y_m - back * std::sin(first.heading_rad),
-      sigma_m, sigma_m, 0.0, first.heading_rad, first.speed_mps, mass_kg);
+  GaussianParticipant state =
+      gaussian_from_sigmas(first.x_m - back * std::cos(first.heading_rad),
+                           first.y_m - back * std::sin(first.heading_rad), sigma_m, sigma_m, 0.0,
+                           first.heading_rad, first.speed_mps, mass_kg);
   return {0.0, state};
 }
 
@@ -102,7 +104,8 @@ ModeTrack make_track(const msg::ObjectPrediction& object, std::size_t object_ind
   if (mode.steps.front().t_s > kCurrentStepS) {
     track.steps.push_back(current_step(mode.steps.front(), mass, config.current_sigma_m));
   }
-  for (const msg::PredictedStep& s : mode.steps) track.steps.push_back({s.t_s, step_state(s, mass)});
+  for (const msg::PredictedStep& s : mode.steps)
+    track.steps.push_back({s.t_s, step_state(s, mass)});
   track.steps.front().t_s = 0.0;
   return track;
 }

@@ -55,8 +55,7 @@ Severity severity(const RiskFieldConfig& config, const EgoState& ego, double hea
   return out;
 }
 
-Setup make_setup(const RiskFieldConfig& config, const EgoState& ego,
-                 const GaussianParticipant& p) {
+Setup make_setup(const RiskFieldConfig& config, const EgoState& ego, const GaussianParticipant& p) {
   Setup s;
   s.sev = severity(config, ego, p.heading_rad, p.speed_mps, p.mass_kg);
   s.amplitude = config.c0 * s.sev.dv * s.sev.dv + config.c1;
@@ -87,11 +86,17 @@ Setup make_setup(const RiskFieldConfig& config, const EgoState& ego,
 using detail::make_setup;
 using detail::Setup;
 
-GaussianParticipant gaussian_from_sigmas(double x_m, double y_m, double sigma_x_m,
-                                         double sigma_y_m, double rho, double heading_rad,
-                                         double speed_mps, double mass_kg) {
-  return {x_m,         y_m,       sigma_x_m * sigma_x_m, rho * sigma_x_m * sigma_y_m,
-          sigma_y_m * sigma_y_m, heading_rad, speed_mps, mass_kg};
+GaussianParticipant gaussian_from_sigmas(double x_m, double y_m, double sigma_x_m, double sigma_y_m,
+                                         double rho, double heading_rad, double speed_mps,
+                                         double mass_kg) {
+  return {x_m,
+          y_m,
+          sigma_x_m * sigma_x_m,
+          rho * sigma_x_m * sigma_y_m,
+          sigma_y_m * sigma_y_m,
+          heading_rad,
+          speed_mps,
+          mass_kg};
 }
 
 double mass_for_class(const MassConfig& masses, msg::ObjectClass object_class) {
@@ -119,22 +124,21 @@ RiskField::RiskField(const RiskFieldConfig& config) : config_(config) {
 }
 
 double RiskField::severity_delta_v(const EgoState& ego, double participant_heading_rad,
-                                   double participant_speed_mps,
-                                   double participant_mass_kg) const {
+                                   double participant_speed_mps, double participant_mass_kg) const {
   return detail::severity(config_, ego, participant_heading_rad, participant_speed_mps,
-                  participant_mass_kg)
+                          participant_mass_kg)
       .dv;
 }
 
 ExposureOffset RiskField::exposure(const EgoState& ego, const ParticipantState& p) const {
-  const Setup s = make_setup(config_, ego, {p.x_m, p.y_m, 0, 0, 0, p.heading_rad, p.speed_mps,
-                                            p.mass_kg});
+  const Setup s =
+      make_setup(config_, ego, {p.x_m, p.y_m, 0, 0, 0, p.heading_rad, p.speed_mps, p.mass_kg});
   return {s.d.x, s.d.y};
 }
 
 double RiskField::value(const EgoState& ego, const ParticipantState& p) const {
-  const Setup s = make_setup(config_, ego, {p.x_m, p.y_m, 0, 0, 0, p.heading_rad, p.speed_mps,
-                                            p.mass_kg});
+  const Setup s =
+      make_setup(config_, ego, {p.x_m, p.y_m, 0, 0, 0, p.heading_rad, p.speed_mps, p.mass_kg});
   const double eps = config_.softening_m;
   const double z2 = s.a * s.a * s.d.x * s.d.x + s.b * s.b * s.d.y * s.d.y;
   return s.amplitude / std::sqrt(z2 + eps * eps);
@@ -160,8 +164,7 @@ RiskGradient RiskField::expected_value_and_gradient(const EgoState& ego,
   g.value = s.amplitude * inv.value;
   g.d_x = s.amplitude * dot(inv.d_offset, s.d_dx);
   g.d_y = s.amplitude * dot(inv.d_offset, s.d_dy);
-  g.d_heading =
-      s.amplitude * dot(inv.d_offset, s.d_dheading) + d_value_d_dv * s.sev.d_heading;
+  g.d_heading = s.amplitude * dot(inv.d_offset, s.d_dheading) + d_value_d_dv * s.sev.d_heading;
   g.d_speed = d_value_d_dv * s.sev.d_speed;
   return g;
 }

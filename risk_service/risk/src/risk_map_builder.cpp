@@ -57,8 +57,9 @@ void add_expectation(const RiskField& field, const MapMode& mode, Vec2 z_first, 
   }
   for (int i = 0; i < n; ++i) {
     const Vec2 z{z0.x + i * z_step.x, z0.y + i * z_step.y};
-    row[span.begin + i] += static_cast<float>(
-        mode.gain * detail::exact_inverse_distance_z(z, mode.z_covariance, eps, field.quadrature_rule()));
+    row[span.begin + i] +=
+        static_cast<float>(mode.gain * detail::exact_inverse_distance_z(z, mode.z_covariance, eps,
+                                                                        field.quadrature_rule()));
   }
 }
 
@@ -73,8 +74,8 @@ void add_at_mean(const MapMode& mode, double eps, Vec2 z_first, Vec2 z_step, Col
       static_cast<float>(z_step.y), static_cast<float>(eps * eps), static_cast<float>(mode.gain));
 }
 
-void fill_row(const RiskField& field, const MapMode& mode, const detail::GridGeometry& grid,
-              int r, float* row) {
+void fill_row(const RiskField& field, const MapMode& mode, const detail::GridGeometry& grid, int r,
+              float* row) {
   const double y = grid.origin_y_m + (r + 0.5) * grid.cell_size_m;
   const double x = grid.origin_x_m + 0.5 * grid.cell_size_m;
   const Vec2 z_first = z_at(mode, x, y);
@@ -123,8 +124,8 @@ std::vector<float> RiskMapBuilder::fill(const ModeTracks& tracks, const EgoState
   std::vector<std::vector<MapMode>> modes;
   modes.reserve(times.size());
   for (const double t : times) {
-    modes.push_back(detail::prepare_map_modes(field_, tracks, ego, t,
-                                              map_config_.truncation_fraction, grid));
+    modes.push_back(
+        detail::prepare_map_modes(field_, tracks, ego, t, map_config_.truncation_fraction, grid));
   }
   const int blocks = (grid.rows + kRowsPerTask - 1) / kRowsPerTask;
   const int tasks = blocks * static_cast<int>(times.size());

@@ -40,8 +40,8 @@ class WorkerPool {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;
-  Job* job_ = nullptr;        // the current job, nullptr once it is complete
-  int workers_in_job_ = 0;    // workers that took job_ and have not reported back
+  Job* job_ = nullptr;      // the current job, nullptr once it is complete
+  int workers_in_job_ = 0;  // workers that took job_ and have not reported back
   std::uint64_t generation_ = 0;
   bool stopping_ = false;
   std::vector<std::thread> threads_;

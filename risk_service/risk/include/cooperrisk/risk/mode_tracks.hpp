@@ -30,9 +30,9 @@ struct TrackStep {
 
 struct ModeTrack {
   std::uint32_t track_id = 0;
-  int object_index = 0;  ///< index in PredictionSet::objects
-  int mode_index = 0;    ///< index in ObjectPrediction::modes
-  double weight = 0.0;   ///< in (0, 1]
+  int object_index = 0;          ///< index in PredictionSet::objects
+  int mode_index = 0;            ///< index in ObjectPrediction::modes
+  double weight = 0.0;           ///< in (0, 1]
   std::vector<TrackStep> steps;  ///< ascending t_s, steps.front().t_s == 0
 
   /// The participant's Gaussian at `t_s` (interpolated, held outside the steps).
