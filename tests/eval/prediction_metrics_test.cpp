@@ -111,8 +111,8 @@ TEST(EpaCounts, FormulaAndClampAtZero) {
   EXPECT_DOUBLE_EQ(*bad.value(0.5), 0.0);
   EXPECT_FALSE((EpaCounts{0, 3, 0, 0}.value(0.5)));
   c.add(bad);  // summed first: (3 - 0.5 * 11) / 6 < 0
-  EXPECT_EQ(c.predicted, 15u);
-  EXPECT_EQ(c.ground_truth, 6u);
+  EXPECT_EQ(c.predicted, 15U);
+  EXPECT_EQ(c.ground_truth, 6U);
   EXPECT_DOUBLE_EQ(*c.value(0.5), 0.0);
   EXPECT_DOUBLE_EQ(*c.value(0.0), 0.5);
 }
@@ -124,9 +124,8 @@ TEST(PredictionMetrics, HandComputedFrame) {
   //  * 9 at (50, 0), current position 1.5 m from truth 3 at (51.5, 0): matched (< 2 m);
   //    its future is exact for truth 3 -> hit.
   //  * a fourth prediction (id 7) at (80, 0) matches nothing: a false positive.
-  const std::vector<GroundTruthFuture> truth = {truth_line(1, 0, 0, 10, 0),
-                                                truth_line(2, 20, 0, 10, 0),
-                                                truth_line(3, 51.5, 0, 10, 0)};
+  const std::vector<GroundTruthFuture> truth = {
+      truth_line(1, 0, 0, 10, 0), truth_line(2, 20, 0, 10, 0), truth_line(3, 51.5, 0, 10, 0)};
   msg::PredictionSet set;
   set.objects = {prediction(1, {straight_mode(1.0, 0, 0, 10, 0)}),
                  prediction(2, {straight_mode(1.0, 20, 3, 10, 0)}),
@@ -137,16 +136,16 @@ TEST(PredictionMetrics, HandComputedFrame) {
   PredictionMetricsAccumulator acc;
   acc.add(set, tracks, truth);
   const PredictionMetrics m = acc.result();
-  EXPECT_EQ(m.frames, 1u);
-  EXPECT_EQ(m.predicted_agents, 4u);
-  EXPECT_EQ(m.matched_agents, 3u);
+  EXPECT_EQ(m.frames, 1U);
+  EXPECT_EQ(m.predicted_agents, 4U);
+  EXPECT_EQ(m.matched_agents, 3U);
   EXPECT_DOUBLE_EQ(*m.min_ade_m, 1.0);
   EXPECT_DOUBLE_EQ(*m.min_fde_m, 1.0);
   EXPECT_DOUBLE_EQ(*m.miss_rate, 1.0 / 3.0);
-  EXPECT_EQ(m.epa_counts.hits, 2u);
+  EXPECT_EQ(m.epa_counts.hits, 2U);
   EXPECT_DOUBLE_EQ(*m.epa, (2 - 0.5 * 1) / 3.0);
   // No two boxes ever meet (all move at 10 m/s, >= 20 m apart or 3 m aside a 2 m width).
-  EXPECT_EQ(m.overlap_pairs, 6u);
+  EXPECT_EQ(m.overlap_pairs, 6U);
   EXPECT_DOUBLE_EQ(*m.tor, 0.0);
 }
 
@@ -159,8 +158,8 @@ TEST(PredictionMetrics, PredictionWithoutTrackIsMalformedAndEmptyIsUndefined) {
   set.objects = {prediction(4, {straight_mode(1.0, 0, 0, 0, 0)})};
   const std::vector<GroundTruthFuture> truth = {truth_line(4, 0, 0, 0, 0)};
   acc.add(set, {}, truth);
-  EXPECT_EQ(acc.result().malformed_predictions, 1u);
-  EXPECT_EQ(acc.result().predicted_agents, 0u);
+  EXPECT_EQ(acc.result().malformed_predictions, 1U);
+  EXPECT_EQ(acc.result().predicted_agents, 0U);
   EXPECT_DOUBLE_EQ(*acc.result().epa, 0.0);  // one GT agent, no hit
 }
 
@@ -209,8 +208,8 @@ std::size_t brute_force_hits(const std::vector<msg::TrackedObject>& tracks,
     self(self, r + 1);
     for (std::size_t c = 0; c < m; ++c) {
       if (used[c]) continue;
-      const double d = std::hypot(tracks[r].box.x_m - truth[c].box.x_m,
-                                  tracks[r].box.y_m - truth[c].box.y_m);
+      const double d =
+          std::hypot(tracks[r].box.x_m - truth[c].box.x_m, tracks[r].box.y_m - truth[c].box.y_m);
       if (d > 2.0) continue;
       used[c] = true;
       assign[r] = static_cast<int>(c);
@@ -239,7 +238,8 @@ TEST(PredictionMetrics, EpaMatchesBruteForceOnRandomSmallScenes) {
     std::vector<msg::TrackedObject> tracks;
     for (int r = count(rng); r > 0; --r) {
       const auto id = static_cast<std::uint32_t>(100 + tracks.size());
-      const double x = pos(rng), y = pos(rng);
+      const double x = pos(rng);
+      const double y = pos(rng);
       tracks.push_back(track_at(id, x, y));
       set.objects.push_back(prediction(id, {straight_mode(0.7, x, y, vel(rng), vel(rng)),
                                             straight_mode(0.3, x, y, vel(rng), vel(rng))}));
@@ -254,9 +254,9 @@ TEST(PredictionMetrics, EpaMatchesBruteForceOnRandomSmallScenes) {
     // practically impossible, so the hits agree too.
     ASSERT_EQ(m.epa_counts.hits, hits) << "trial " << trial;
     if (!truth.empty()) {
-      const double expected =
-          std::max(0.0, (static_cast<double>(hits) - 0.5 * static_cast<double>(tracks.size() - pairs)) /
-                            static_cast<double>(truth.size()));
+      const double expected = std::max(
+          0.0, (static_cast<double>(hits) - 0.5 * static_cast<double>(tracks.size() - pairs)) /
+                   static_cast<double>(truth.size()));
       ASSERT_NEAR(*m.epa, expected, 1e-12) << "trial " << trial;
     }
   }
@@ -326,7 +326,7 @@ TEST(TrajectoryOverlap, FrameSumCountsEveryPairAndMatchesPairwise) {
   const std::vector<msg::TrackedObject> tracks = {track_at(1, 0, 0), track_at(2, 30, 0),
                                                   track_at(3, 0, 100)};
   const OverlapSum s = trajectory_overlap(set, tracks);
-  EXPECT_EQ(s.pairs, 3u);
+  EXPECT_EQ(s.pairs, 3U);
   EXPECT_DOUBLE_EQ(s.probability_sum, 1.0);
   PredictionMetricsAccumulator acc;
   acc.add(set, tracks, {});
@@ -342,7 +342,8 @@ TEST(TrajectoryOverlap, BoundsPrefilterAgreesWithPairwiseOnRandomScenes) {
     set.joint_modes = trial % 2 == 1;
     std::vector<msg::TrackedObject> tracks;
     for (std::uint32_t id = 0; id < 8; ++id) {
-      const double x = pos(rng), y = pos(rng);
+      const double x = pos(rng);
+      const double y = pos(rng);
       tracks.push_back(track_at(id, x, y));
       set.objects.push_back(prediction(id, {straight_mode(0.5, x, y, vel(rng), vel(rng)),
                                             straight_mode(0.5, x, y, vel(rng), vel(rng))}));
@@ -355,7 +356,7 @@ TEST(TrajectoryOverlap, BoundsPrefilterAgreesWithPairwiseOnRandomScenes) {
       }
     }
     const OverlapSum s = trajectory_overlap(set, tracks);
-    ASSERT_EQ(s.pairs, 28u);
+    ASSERT_EQ(s.pairs, 28U);
     ASSERT_NEAR(s.probability_sum, expected, 1e-12) << "trial " << trial;
   }
 }
@@ -367,13 +368,16 @@ TEST(PredictionMetrics, MergeEqualsOneAccumulator) {
   const std::vector<msg::TrackedObject> tracks = {track_at(1, 0, 0), track_at(2, 30, 0)};
   const std::vector<GroundTruthFuture> truth = {truth_line(1, 0, 0, 9, 0),
                                                 truth_line(2, 30, 0, -10, 1)};
-  PredictionMetricsAccumulator one, a, b;
+  PredictionMetricsAccumulator one;
+  PredictionMetricsAccumulator a;
+  PredictionMetricsAccumulator b;
   one.add(set, tracks, truth);
   one.add(set, tracks, truth);
   a.add(set, tracks, truth);
   b.add(set, tracks, truth);
   a.merge(b);
-  const PredictionMetrics x = one.result(), y = a.result();
+  const PredictionMetrics x = one.result();
+  const PredictionMetrics y = a.result();
   EXPECT_EQ(x.frames, y.frames);
   EXPECT_DOUBLE_EQ(*x.min_ade_m, *y.min_ade_m);
   EXPECT_DOUBLE_EQ(*x.min_fde_k1_m, *y.min_fde_k1_m);

@@ -65,22 +65,22 @@ TEST(PredictionSamples, HistoryFiveStatesHalfASecondApartFutureSixSteps) {
   // 6 s at 10 Hz: sample times 2.0, 2.5 and 3.0 (3.0 + 3.0 = the last tick).
   const SampleSet set = make_samples(recording_of({moving(1, 0, 60, 0, 0, 10, 0)}));
   ASSERT_TRUE(set.ok()) << set.error;
-  ASSERT_EQ(set.samples.size(), 3u);
+  ASSERT_EQ(set.samples.size(), 3U);
   for (std::size_t n = 0; n < 3; ++n) {
     const PredictionSample& s = set.samples[n];
     EXPECT_NEAR(s.t_s, 2.0 + 0.5 * static_cast<double>(n), kTol);
     EXPECT_EQ(s.ego_id, kSceneFrameId);
-    ASSERT_EQ(s.objects.size(), 1u);
+    ASSERT_EQ(s.objects.size(), 1U);
     const msg::TrackedObject& o = s.objects[0];
-    ASSERT_EQ(o.history.size(), 5u);
+    ASSERT_EQ(o.history.size(), 5U);
     for (std::size_t k = 0; k < 5; ++k) {
       EXPECT_EQ(o.history[k].stamp_ns, s.stamp_ns - static_cast<std::int64_t>(4 - k) * 500'000'000);
     }
     EXPECT_NEAR(o.history[4].x_m, o.box.x_m, kTol);
     EXPECT_NEAR(o.history[4].x_m - o.history[3].x_m, 5.0, 1e-9);  // 10 m/s over 0.5 s
     const GroundTruthFuture& f = s.futures[0];
-    EXPECT_EQ(f.object_id, 1u);
-    ASSERT_EQ(f.steps.size(), 6u);
+    EXPECT_EQ(f.object_id, 1U);
+    ASSERT_EQ(f.steps.size(), 6U);
     for (std::size_t k = 0; k < 6; ++k) {
       EXPECT_NEAR(f.steps[k].t_s, 0.5 * static_cast<double>(k + 1), kTol);
       EXPECT_NEAR(f.steps[k].x_m - o.box.x_m, 5.0 * static_cast<double>(k + 1), 1e-9);
@@ -101,7 +101,7 @@ TEST(PredictionSamples, ObjectsWithoutEnoughHistoryOrFutureAreExcluded) {
   });
   r.cavs = {parked_cav("cav1", 99, 0, 0, 0)};
   const SampleSet set = make_samples(r);
-  ASSERT_EQ(set.samples.size(), 3u);
+  ASSERT_EQ(set.samples.size(), 3U);
   const auto ids = [](const PredictionSample& s) {
     std::vector<std::uint32_t> out;
     for (const auto& o : s.objects) out.push_back(o.track_id);
@@ -110,8 +110,8 @@ TEST(PredictionSamples, ObjectsWithoutEnoughHistoryOrFutureAreExcluded) {
   EXPECT_EQ(ids(set.samples[0]), (std::vector<std::uint32_t>{1, 3}));
   EXPECT_EQ(ids(set.samples[1]), (std::vector<std::uint32_t>{1, 3}));
   EXPECT_EQ(ids(set.samples[2]), (std::vector<std::uint32_t>{1, 2}));
-  EXPECT_EQ(set.excluded_short, 3u);         // 2 at 2.0 and 2.5, 3 at 3.0
-  EXPECT_EQ(set.excluded_out_of_range, 3u);  // 4 at every time
+  EXPECT_EQ(set.excluded_short, 3U);         // 2 at 2.0 and 2.5, 3 at 3.0
+  EXPECT_EQ(set.excluded_out_of_range, 3U);  // 4 at every time
 }
 
 TEST(PredictionSamples, AnObjectThatLeftTheDataForAWhileIsExcluded) {
@@ -124,14 +124,13 @@ TEST(PredictionSamples, AnObjectThatLeftTheDataForAWhileIsExcluded) {
 TEST(PredictionSamples, EgoFrameIsTheFirstCavAndItsObjectIsNotASample) {
   // cav1 parked at (10, 5) facing north (+y); object 1 at (10, 25) + (1 m/s east) t.
   WorldRecording r = recording_of({moving(1, 0, 60, 10, 25, 1, 0), moving(7, 0, 60, 10, 5, 0, 0)});
-  r.cavs = {parked_cav("cav1", 7, 10, 5, std::numbers::pi / 2),
-            parked_cav("cav2", 99, 0, 0, 0)};
+  r.cavs = {parked_cav("cav1", 7, 10, 5, std::numbers::pi / 2), parked_cav("cav2", 99, 0, 0, 0)};
   const SampleSet set = make_samples(r);
-  ASSERT_EQ(set.samples.size(), 3u);
+  ASSERT_EQ(set.samples.size(), 3U);
   const PredictionSample& s = set.samples[0];
   EXPECT_EQ(s.ego_id, "cav1");
   EXPECT_NEAR(s.ego_pose.yaw_rad, std::numbers::pi / 2, kTol);
-  ASSERT_EQ(s.objects.size(), 1u);  // not object 7, the ego itself
+  ASSERT_EQ(s.objects.size(), 1U);  // not object 7, the ego itself
   // At t = 2: world (12, 25) is 20 m ahead and 2 m to the right: ego (20, -2).
   const msg::TrackedObject& o = s.objects[0];
   EXPECT_NEAR(o.box.x_m, 20.0, 1e-9);
@@ -150,8 +149,8 @@ TEST(PredictionSamples, EgoFrameIsTheFirstCavAndItsObjectIsNotASample) {
 }
 
 TEST(PredictionSamples, SceneFrameIsCentredOnTheRecordedPositions) {
-  const SampleSet set = make_samples(recording_of({moving(1, 0, 60, -10, 4, 0, 0),
-                                                   moving(2, 0, 60, 30, -6, 0, 0)}));
+  const SampleSet set =
+      make_samples(recording_of({moving(1, 0, 60, -10, 4, 0, 0), moving(2, 0, 60, 30, -6, 0, 0)}));
   const PredictionSample& s = set.samples[0];
   EXPECT_NEAR(s.ego_pose.x_m, 10.0, kTol);
   EXPECT_NEAR(s.ego_pose.y_m, -1.0, kTol);
@@ -166,8 +165,8 @@ TEST(PredictionSamples, ConfigurablePeriodsAndBadValues) {
   c.sample_period_s = 1.0;
   c.future_steps = 3;
   const SampleSet set = make_samples(recording_of({moving(1, 0, 60, 0, 0, 1, 0)}), c);
-  ASSERT_EQ(set.samples.size(), 3u);  // 2, 3, 4 (4 + 1.5 <= 6)
-  EXPECT_EQ(set.samples[0].futures[0].steps.size(), 3u);
+  ASSERT_EQ(set.samples.size(), 3U);  // 2, 3, 4 (4 + 1.5 <= 6)
+  EXPECT_EQ(set.samples[0].futures[0].steps.size(), 3U);
   c.sample_period_s = 0.0;
   EXPECT_NE(make_samples(recording_of({}), c).error.find("sample_period_s"), std::string::npos);
   c = {};
@@ -196,12 +195,12 @@ TEST(PredictionSamplesWorlds, CommonRoadScenarioYieldsSamplesInTheCavFrame) {
     EXPECT_EQ(s.ego_id, "cav1");
     EXPECT_EQ(s.objects.size(), s.futures.size());
     for (const auto& o : s.objects) {
-      EXPECT_NE(o.track_id, 560u);  // cav1's own vehicle
-      EXPECT_EQ(o.history.size(), 5u);
+      EXPECT_NE(o.track_id, 560U);  // cav1's own vehicle
+      EXPECT_EQ(o.history.size(), 5U);
     }
     objects += s.objects.size();
   }
-  EXPECT_GT(objects, 0u);
+  EXPECT_GT(objects, 0U);
 }
 
 TEST(PredictionSamplesWorlds, CommonRoadFileAndTheSameTracksCsvGiveTheSameSamples) {
@@ -221,7 +220,7 @@ TEST(PredictionSamplesWorlds, CommonRoadFileAndTheSameTracksCsvGiveTheSameSample
   ASSERT_TRUE(io::write_tracks_csv_file(csv, io::tracks_from_commonroad(*scenario.value)).ok());
   std::string error;
   const auto scenes = tracks_csv_scenes(csv, &error);
-  ASSERT_EQ(scenes.size(), 1u) << error;
+  ASSERT_EQ(scenes.size(), 1U) << error;
   auto csv_world = world_of(replay_scenario(sim::WorldKind::kTracksCsv, csv, scenes[0]), csv);
   ASSERT_NE(csv_world, nullptr);
   const SampleSet from_csv = extract_samples(*csv_world, std::numeric_limits<double>::infinity());
@@ -246,11 +245,11 @@ TEST(PredictionSamplesWorlds, GeneratedScenarioYieldsSamples) {
   ASSERT_NE(world, nullptr);
   const SampleSet set = extract_samples(*world, 8.0);
   ASSERT_TRUE(set.ok()) << set.error;
-  ASSERT_EQ(set.samples.size(), 7u);  // 2.0 ... 5.0
+  ASSERT_EQ(set.samples.size(), 7U);  // 2.0 ... 5.0
   EXPECT_EQ(set.samples[0].ego_id, "cav1");
   std::size_t objects = 0;
   for (const auto& s : set.samples) objects += s.objects.size();
-  EXPECT_GT(objects, 0u);
+  EXPECT_GT(objects, 0U);
 }
 
 TEST(PredictionSamplesWorlds, EndlessWorldNeedsADuration) {
@@ -265,8 +264,8 @@ TEST(PredictionSamplesWorlds, EndlessWorldNeedsADuration) {
 
 TEST(PredictionSamplesWorlds, BadFilesGiveErrorsNamingTheFile) {
   io::test::TempDir dir;
-  const std::string csv = dir.write("broken.csv", std::string(io::kTracksCsvHeader) +
-                                                      "\ns,1,0.0,car,abc,0,0,0,4,2\n");
+  const std::string csv =
+      dir.write("broken.csv", std::string(io::kTracksCsvHeader) + "\ns,1,0.0,car,abc,0,0,0,4,2\n");
   std::string error;
   EXPECT_TRUE(tracks_csv_scenes(csv, &error).empty());
   EXPECT_NE(error.find("broken.csv:2"), std::string::npos) << error;

@@ -74,8 +74,8 @@ msg::Box3 footprint(const msg::PredictedStep& step, const msg::Box3& size) {
   return b;
 }
 
-bool modes_overlap(const msg::PredictedMode& a, const msg::Box3& box_a,
-                   const msg::PredictedMode& b, const msg::Box3& box_b) {
+bool modes_overlap(const msg::PredictedMode& a, const msg::Box3& box_a, const msg::PredictedMode& b,
+                   const msg::Box3& box_b) {
   const std::size_t steps = std::min(a.steps.size(), b.steps.size());
   for (std::size_t s = 0; s < steps; ++s) {
     if (geometry::bev_intersection_area(footprint(a.steps[s], box_a),
@@ -205,15 +205,16 @@ OverlapSum trajectory_overlap(const msg::PredictionSet& predictions,
   const std::vector<PredictedAgent> agents = predicted_agents(predictions, tracks, nullptr);
   std::vector<Bounds> bounds;
   bounds.reserve(agents.size());
-  for (const PredictedAgent& a : agents) bounds.push_back(trajectory_bounds(*a.prediction, a.track->box));
+  for (const PredictedAgent& a : agents)
+    bounds.push_back(trajectory_bounds(*a.prediction, a.track->box));
   OverlapSum sum;
   for (std::size_t i = 0; i < agents.size(); ++i) {
     for (std::size_t k = i + 1; k < agents.size(); ++k) {
       ++sum.pairs;
       if (!bounds[i].intersects(bounds[k])) continue;
-      sum.probability_sum += overlap_probability(*agents[i].prediction, agents[i].track->box,
-                                                 *agents[k].prediction, agents[k].track->box,
-                                                 predictions.joint_modes);
+      sum.probability_sum +=
+          overlap_probability(*agents[i].prediction, agents[i].track->box, *agents[k].prediction,
+                              agents[k].track->box, predictions.joint_modes);
     }
   }
   return sum;
@@ -228,9 +229,9 @@ void EpaCounts::add(const EpaCounts& other) {
 
 std::optional<double> EpaCounts::value(double alpha) const {
   if (ground_truth == 0) return std::nullopt;
-  const double false_positives = static_cast<double>(predicted - matched);
-  const double score = (static_cast<double>(hits) - alpha * false_positives) /
-                       static_cast<double>(ground_truth);
+  const auto false_positives = static_cast<double>(predicted - matched);
+  const double score =
+      (static_cast<double>(hits) - alpha * false_positives) / static_cast<double>(ground_truth);
   return std::max(0.0, score);
 }
 

@@ -43,9 +43,9 @@ std::optional<msg::TrackState> state_at(const std::vector<msg::TrackState>& stat
   if (states.empty()) return std::nullopt;
   if (stamp < states.front().stamp_ns - kToleranceNs) return std::nullopt;
   if (stamp > states.back().stamp_ns + kToleranceNs) return std::nullopt;
-  const auto after = std::lower_bound(
-      states.begin(), states.end(), stamp,
-      [](const msg::TrackState& s, std::int64_t t) { return s.stamp_ns < t; });
+  const auto after =
+      std::lower_bound(states.begin(), states.end(), stamp,
+                       [](const msg::TrackState& s, std::int64_t t) { return s.stamp_ns < t; });
   msg::TrackState out;
   if (after == states.begin()) {
     out = states.front();
@@ -53,8 +53,8 @@ std::optional<msg::TrackState> state_at(const std::vector<msg::TrackState>& stat
     out = states.back();
   } else {
     const msg::TrackState& a = *std::prev(after);
-    const double w = static_cast<double>(stamp - a.stamp_ns) /
-                     static_cast<double>(after->stamp_ns - a.stamp_ns);
+    const double w =
+        static_cast<double>(stamp - a.stamp_ns) / static_cast<double>(after->stamp_ns - a.stamp_ns);
     out = fusion::interpolate(a, *after, w);
   }
   out.stamp_ns = stamp;
@@ -77,8 +77,11 @@ bool covers(const std::vector<msg::TrackState>& states, std::int64_t from, std::
 }
 
 msg::Pose3 scene_frame(const WorldRecording& recording) {
-  double min_x = std::numeric_limits<double>::infinity(), max_x = -min_x;
-  double min_y = min_x, max_y = -min_x;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double min_x = kInf;
+  double max_x = -kInf;
+  double min_y = kInf;
+  double max_y = -kInf;
   for (const ObjectTrack& o : recording.objects) {
     for (const msg::TrackState& s : o.states) {
       min_x = std::min(min_x, s.x_m);
@@ -149,15 +152,15 @@ struct SampledObject {
 
 SampledObject sample_object(const ObjectTrack& track, const SampleConfig& config,
                             std::int64_t stamp, const msg::TrackState& now,
-                            std::vector<msg::TrackState> history, const EgoTransform& ego) {
+                            const std::vector<msg::TrackState>& history, const EgoTransform& ego) {
   const msg::TrackState local = ego.state(now);
   SampledObject out;
   msg::TrackedObject& o = out.object;
   o.track_id = track.object_id;
   o.object_class = track.object_class;
   o.score = 1.0F;
-  o.box = {local.x_m, local.y_m, 0.5 * track.height_m, track.length_m, track.width_m,
-           track.height_m, local.yaw_rad};
+  o.box = {local.x_m,     local.y_m,      0.5 * track.height_m, track.length_m,
+           track.width_m, track.height_m, local.yaw_rad};
   o.vx_mps = local.vx_mps;
   o.vy_mps = local.vy_mps;
   o.history.reserve(history.size());
@@ -185,8 +188,8 @@ PredictionSample make_sample(const WorldRecording& recording, const SampleConfig
   sample.ego_id = frame.id;
   sample.ego_pose = frame.pose;
   const std::int64_t from = stamp - to_ns(config.history_length_s);
-  const std::int64_t to = stamp + to_ns(static_cast<double>(config.future_steps) *
-                                        config.future_period_s);
+  const std::int64_t to =
+      stamp + to_ns(static_cast<double>(config.future_steps) * config.future_period_s);
   // Two missing ticks in a row make a gap: the object left the data for a while.
   const std::int64_t max_gap = to_ns(1.5 / config.world_rate_hz);
   for (const ObjectTrack& track : recording.objects) {
@@ -205,7 +208,7 @@ PredictionSample make_sample(const WorldRecording& recording, const SampleConfig
       ++counts.excluded_out_of_range;
       continue;
     }
-    SampledObject s = sample_object(track, config, stamp, *now, std::move(*history), ego);
+    SampledObject s = sample_object(track, config, stamp, *now, *history, ego);
     sample.objects.push_back(std::move(s.object));
     sample.futures.push_back(std::move(s.future));
   }

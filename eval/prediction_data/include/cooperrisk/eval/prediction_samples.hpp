@@ -101,7 +101,8 @@ struct SampleSet {
 
 /// The samples of a recording (rules above). Error (no samples) when a config value is
 /// out of range: periods and range not > 0 or not finite, world_rate_hz not in (0, 1000].
-[[nodiscard]] SampleSet make_samples(const WorldRecording& recording, const SampleConfig& config = {});
+[[nodiscard]] SampleSet make_samples(const WorldRecording& recording,
+                                     const SampleConfig& config = {});
 
 /// record_world(world, duration_s, config.world_rate_hz, progress), then make_samples.
 [[nodiscard]] SampleSet extract_samples(sim::WorldSource& world, double duration_s,
