@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   cooperrisk::tools::add_bench_command(app, exit_code);
   cooperrisk::tools::add_config_command(app, exit_code);
   cooperrisk::tools::add_watch_command(app, exit_code);
+  cooperrisk::tools::add_predict_eval_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,5 +15,6 @@ void add_bench_command(CLI::App& app, int& exit_code);
 void add_watch_command(CLI::App& app, int& exit_code);
 /// `cooperrisk config defaults|check`.
 void add_config_command(CLI::App& app, int& exit_code);
+void add_predict_eval_command(CLI::App& app, int& exit_code);  ///< `cooperrisk predict-eval`
 
 }  // namespace cooperrisk::tools
