@@ -29,6 +29,8 @@ if(COOPERRISK_BUILD_BENCHMARKS)
   target_link_libraries(cooperrisk_risk_bench PRIVATE cooperrisk_risk benchmark::benchmark
                         cooperrisk_warnings)
   # Smoke run in the suite; the numbers come from running it by hand (risk README).
-  add_test(NAME bench_risk_smoke COMMAND cooperrisk_risk_bench --benchmark_min_time=0.01)
+  # The straightforward baseline (≈ 20 s) runs only by hand.
+  add_test(NAME bench_risk_smoke COMMAND cooperrisk_risk_bench --benchmark_min_time=0.01
+           --benchmark_filter=-Straightforward)
   set_tests_properties(bench_risk_smoke PROPERTIES LABELS unit)
 endif()
