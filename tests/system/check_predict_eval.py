@@ -35,7 +35,7 @@ def check_report(name, result):
     if missing:
         problems.append(f"{name}: keys missing: {missing}")
         return None
-    if report["predictor"] != "cv":
+    if report["predictor"] not in ("cv", "map"):
         problems.append(f"{name}: predictor {report['predictor']!r}")
     if report["samples"] <= 0:
         problems.append(f"{name}: no samples")
@@ -89,6 +89,28 @@ with tempfile.TemporaryDirectory() as tmp:
     bad = run("--predictor", "cv", "--scenario", str(bad_yaml))
     if bad.returncode != 2 or "bad_scenario.yaml" not in bad.stderr or "duraton_s" not in bad.stderr:
         problems.append(f"bad scenario: exit {bad.returncode}, {bad.stderr!r}")
+
+# Issue "Prediction I" acceptance, on the held-out seeds of the built-in suite: map beats
+# cv on minADE and minFDE by >= 30 %, and its scene-consistent joint modes lower TOR
+# against the same predictor's independent (marginal) modes.
+suite = deploy / "scenarios" / "heldout_seeds.yaml"
+cv = check_report("suite cv", run("--predictor", "cv", "--suite", str(suite), "--json"))
+joint = check_report("suite map", run("--predictor", "map", "--suite", str(suite), "--json"))
+with tempfile.TemporaryDirectory() as tmp:
+    marginal_config = pathlib.Path(tmp) / "marginal.yaml"
+    marginal_config.write_text("scene: {enabled: false}\n")
+    marginal = check_report("suite map marginal",
+                            run("--predictor", "map", "--predictor-config", str(marginal_config),
+                                "--suite", str(suite), "--json"))
+if cv and joint and marginal:
+    print(f"held-out suite: cv minADE {cv['min_ade']:.3f} minFDE {cv['min_fde']:.3f} TOR {cv['tor']:.5f}; "
+          f"map (joint) {joint['min_ade']:.3f} / {joint['min_fde']:.3f} TOR {joint['tor']:.5f}; "
+          f"map (marginal) {marginal['min_ade']:.3f} / {marginal['min_fde']:.3f} TOR {marginal['tor']:.5f}")
+    for key in ("min_ade", "min_fde"):
+        if not joint[key] <= 0.7 * cv[key]:
+            problems.append(f"held-out suite: map {key} {joint[key]:.3f} is not >= 30 % below cv's {cv[key]:.3f}")
+    if not joint["tor"] < marginal["tor"]:
+        problems.append(f"held-out suite: joint TOR {joint['tor']} not below marginal TOR {marginal['tor']}")
 
 usage = run("--predictor", "nosuchpredictor", "--commonroad", str(commonroad))
 if usage.returncode == 0:
