@@ -1,12 +1,19 @@
 include(GoogleTest)
 
-# Adds a GoogleTest executable and registers its tests with ctest.
+# Adds a GoogleTest executable and registers its tests with ctest. With PREFIXED, every
+# ctest name starts with the executable's name ("tracker_test.TrackerTest.BirthAfterNHits"),
+# so `ctest -R tracker` selects exactly that executable's tests.
 function(cooperrisk_add_gtest name)
-  cmake_parse_arguments(arg "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  cmake_parse_arguments(arg "PREFIXED" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest GTest::gtest_main
                         cooperrisk_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${arg_LABELS}")
+  set(prefix "")
+  if(arg_PREFIXED)
+    set(prefix "${name}.")
+  endif()
+  gtest_discover_tests(${name} TEST_PREFIX "${prefix}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${arg_LABELS}")
 endfunction()
 
 add_subdirectory(support)

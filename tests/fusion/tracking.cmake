@@ -1,30 +1,21 @@
 # Tracker and assignment tests (fusion_server/tracking, common/assignment). Included
 # from tests/fusion/CMakeLists.txt; paths are relative to this file.
 #
-# cooperrisk_add_gtest, plus the executable's name as a prefix of every ctest name
-# ("tracker_test.TrackerTest.BirthAfterNHits"), so that
-# `ctest -R 'tracker|assignment|state_history'` selects exactly these tests.
-function(cooperrisk_tracking_gtest name)
-  cmake_parse_arguments(arg "" "" "SOURCES;LIBRARIES" ${ARGN})
-  add_executable(${name} ${arg_SOURCES})
-  target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest GTest::gtest_main
-                        cooperrisk_warnings)
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS unit)
-endfunction()
+# Every ctest name is prefixed with its executable (cooperrisk_add_gtest PREFIXED), so
+# `ctest -R <executable>` selects exactly its tests.
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 
-cooperrisk_tracking_gtest(assignment_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/assignment_test.cpp
+cooperrisk_add_gtest(assignment_test PREFIXED LABELS unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/assignment_test.cpp
                           LIBRARIES cooperrisk_assignment)
-cooperrisk_tracking_gtest(state_history_test
+cooperrisk_add_gtest(state_history_test PREFIXED LABELS unit
                           SOURCES ${CMAKE_CURRENT_LIST_DIR}/state_history_test.cpp
                           LIBRARIES cooperrisk_tracking)
 # Eigen for the NEES (P^-1) in the filter test only.
-cooperrisk_tracking_gtest(tracker_filter_test
+cooperrisk_add_gtest(tracker_filter_test PREFIXED LABELS unit
                           SOURCES ${CMAKE_CURRENT_LIST_DIR}/tracker_filter_test.cpp
                           LIBRARIES cooperrisk_tracking Eigen3::Eigen)
-cooperrisk_tracking_gtest(tracker_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/tracker_test.cpp
+cooperrisk_add_gtest(tracker_test PREFIXED LABELS unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/tracker_test.cpp
                           LIBRARIES cooperrisk_tracking)
 
 if(COOPERRISK_BUILD_BENCHMARKS)
