@@ -14,10 +14,13 @@ add_library(cooperrisk::risk ALIAS cooperrisk_risk)
 target_include_directories(cooperrisk_risk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cooperrisk_risk PUBLIC cooperrisk_msg PRIVATE Threads::Threads
                       cooperrisk_warnings)
-# The map's inner loop only (one function, float cells): -O3 vectorizes it (the -O2 of
+# The map's inner loops only (float cells): -O3 vectorizes them (the -O2 of
 # RelWithDebInfo does not), without errno a vector sqrt needs no scalar fallback, and
-# unsafe-math lets 1/sqrt be rsqrt + one Newton step (a few float ulps, 1.4x faster).
+# unsafe + finite math without traps is what GCC needs before it writes 1/sqrt as
+# rsqrt + one Newton step (a few float ulps; with -funsafe-math-optimizations alone it
+# keeps sqrt + divide, 2x slower). The inputs are finite by construction (eps > 0).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(src/map_kernel.cpp PROPERTIES COMPILE_OPTIONS
-                              "-O3;-fno-math-errno;-funsafe-math-optimizations")
+  set_source_files_properties(
+    src/map_kernel.cpp PROPERTIES COMPILE_OPTIONS
+    "-O3;-fno-math-errno;-funsafe-math-optimizations;-ffinite-math-only;-fno-trapping-math")
 endif()

@@ -151,29 +151,71 @@ TEST(RiskMapTest, UntruncatedMapMatchesTheStraightforwardOneOnAnyThreadCount) {
   }
 }
 
-TEST(RiskMapTest, TruncationErrorStaysWithinItsBound) {
-  const RiskFieldConfig field_config;
-  const msg::PredictionSet set = random_scene(20, 3, 33);
-  const ModeTracks tracks = make_mode_tracks(set, field_config);
-  for (const double tau : {1e-3, 2e-2, 1e-1}) {
-    const RiskMapConfig grid = coarse_grid(tau);
-    RiskMapBuilder builder(field_config, grid);
-    const std::vector<float> truncated = builder.fill(tracks, kEgo);
-    const std::vector<double> full = reference_risk_grid(builder.field(), grid, tracks, kEgo);
-    const std::size_t per_step = std::size_t{grid.rows} * grid.cols;
-    double worst_fraction_of_bound = 0.0;
-    for (std::size_t step = 0; step < grid.step_times_s.size(); ++step) {
-      const double bound = truncation_error_bound(builder.field(), grid, tracks, kEgo, step);
-      for (std::size_t i = step * per_step; i < (step + 1) * per_step; ++i) {
-        const double error = std::abs(truncated[i] - full[i]);
-        // Float cells: 1e-5 relative on top of the truncation bound.
-        ASSERT_LE(error, bound + 1e-5 * full[i]) << "tau " << tau << " cell " << i;
-        worst_fraction_of_bound = std::max(worst_fraction_of_bound, error / bound);
-      }
+// The largest |truncated - straightforward| over the map as a fraction of its step's
+// truncation_error_bound; fails the test on the first cell beyond the bound.
+double worst_fraction_of_bound(const RiskFieldConfig& field_config, const RiskMapConfig& grid,
+                               const ModeTracks& tracks) {
+  RiskMapBuilder builder(field_config, grid);
+  const std::vector<float> truncated = builder.fill(tracks, kEgo);
+  const std::vector<double> full = reference_risk_grid(builder.field(), grid, tracks, kEgo);
+  const std::size_t per_step = std::size_t{grid.rows} * grid.cols;
+  double worst = 0.0;
+  for (std::size_t step = 0; step < grid.step_times_s.size(); ++step) {
+    const double bound = truncation_error_bound(builder.field(), grid, tracks, kEgo, step);
+    for (std::size_t i = step * per_step; i < (step + 1) * per_step; ++i) {
+      const double error = std::abs(truncated[i] - full[i]);
+      // Float cells: 1e-5 relative on top of the truncation bound.
+      EXPECT_LE(error, bound + 1e-5 * full[i])
+          << "tau " << grid.truncation_fraction << " step " << step << " cell " << i;
+      if (error > bound + 1e-5 * full[i]) return error / bound;
+      worst = std::max(worst, error / bound);
     }
-    // The truncation really acted (the bound is not vacuous).
-    EXPECT_GT(worst_fraction_of_bound, 1e-3) << "tau " << tau;
   }
+  return worst;
+}
+
+// The bound holds whatever decides it: the Taylor model (fast) or V at the mean (exact)
+// beyond the direct zone, and the bilinear interpolation of the coarse lattice on top.
+TEST(RiskMapTest, TruncationErrorStaysWithinItsBound) {
+  const RiskFieldConfig fast;
+  RiskFieldConfig exact;
+  exact.expectation = ExpectationMethod::kExact;
+  const ModeTracks tracks = make_mode_tracks(random_scene(20, 3, 33), fast);
+  for (const double tau : {1e-3, 2e-2, 1e-1}) {
+    // The truncation really acted (the bound is not vacuous).
+    EXPECT_GT(worst_fraction_of_bound(fast, coarse_grid(tau), tracks), 1e-3) << "tau " << tau;
+  }
+  const ModeTracks few = make_mode_tracks(random_scene(8, 3, 34), exact);
+  for (const double tau : {3e-3, 1e-1}) {
+    EXPECT_GT(worst_fraction_of_bound(exact, coarse_grid(tau), few), 1e-4) << "exact, tau " << tau;
+  }
+}
+
+// The default 0.5 m grid, where the lattice spacing is 4 cells and most cells of most
+// modes come from the interpolation, at the default tau and at a large one.
+TEST(RiskMapTest, TruncationErrorStaysWithinItsBoundOnTheDefaultGrid) {
+  const RiskFieldConfig fast;
+  const ModeTracks tracks = make_mode_tracks(random_scene(16, 3, 35), fast);
+  for (const double tau : {3e-3, 5e-2}) {
+    RiskMapConfig grid;
+    grid.truncation_fraction = tau;
+    grid.step_times_s = {0.0, 1.5, 3.0};
+    EXPECT_GT(worst_fraction_of_bound(fast, grid, tracks), 1e-4) << "tau " << tau;
+  }
+}
+
+TEST(RiskMapTest, TruncatedMapIsBitIdenticalOnOneAndTwoThreads) {
+  const RiskFieldConfig field_config;
+  const ModeTracks tracks = make_mode_tracks(random_scene(30, 4, 36), field_config);
+  RiskMapConfig one;
+  one.threads = 1;
+  RiskMapConfig two = one;
+  two.threads = 2;
+  RiskMapBuilder single(field_config, one);
+  RiskMapBuilder dual(field_config, two);
+  const std::vector<float> a = single.fill(tracks, kEgo);
+  EXPECT_EQ(dual.fill(tracks, kEgo), a);
+  EXPECT_EQ(single.fill(tracks, kEgo), a);  // the reused scratch leaves no trace
 }
 
 TEST(RiskMapTest, Uint16RoundTripErrorIsAtMostHalfTheScale) {

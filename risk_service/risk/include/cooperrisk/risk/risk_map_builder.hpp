@@ -9,12 +9,14 @@
 // (Eq. 8) use those. Cell (row, col) is evaluated at its centre
 // (origin_x + (col + 0.5) cell, origin_y + (row + 0.5) cell).
 //
-// Speed: per mode and step, three zones by the distance |m| of the cell from the mode
-// centre in the scaled offset space z (README.md, truncation): far out the mode is
-// skipped, in between its expectation is replaced by V at the mean, near the centre the
-// configured expectation is used. Each replacement changes the mode's contribution by
-// at most truncation_fraction * w (c0 dv^2 + c1) / eps, so a cell differs from the
-// untruncated map by at most truncation_fraction * sum over modes of that peak.
+// Speed (README.md, truncation): per mode and step, by the distance |m| of a cell from the
+// mode centre in the scaled offset space z, the configured expectation near the centre,
+// a cheap model beyond (fast: its second-order Taylor expansion about the mean; exact:
+// V at the mean), and where a whole 4 x 4-cell patch is far enough, the bilinear
+// interpolant of the model from a lattice of nodes every 4 cells (one lattice for all
+// modes). Each replacement changes the mode's contribution by at most
+// truncation_fraction * w (c0 dv^2 + c1) / eps, so a cell differs from the untruncated
+// map by at most truncation_fraction * sum over modes of that peak.
 // Cells are computed in float; rows are split over `threads` threads, every cell sums
 // its modes in the same order whatever the thread count (the result is deterministic).
 //
@@ -57,9 +59,11 @@ class RiskMapBuilder {
 
  private:
   class Workers;
+  struct Scratch;
   RiskField field_;
   RiskMapConfig map_config_;
   std::unique_ptr<Workers> workers_;
+  std::unique_ptr<Scratch> scratch_;
 };
 
 /// The straightforward map for comparison (benchmark baseline, test oracle): every cell
