@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -30,12 +31,21 @@
 
 namespace cooperrisk::fusion::test {
 
+/// Nodes a caller adds to a run (e.g. the risk service), see PipelineSettings::add_nodes.
+struct AddedNodes {
+  std::vector<std::string> lock_step_names;  // the world waits for these too
+  std::shared_ptr<void> owner;               // released at the end of the run, before the bus
+};
+
 struct PipelineSettings {
   std::string scenario_file;  // deploy/scenarios/<name>.yaml
   double duration_s = 10.0;
   agents::DetectorKind detector = agents::DetectorKind::kModel;
   agents::LinkConfig link;  // every agent's
   std::vector<FusionNodeConfig> fusions;
+  /// Optional: builds more nodes on the run's bus once the fusion nodes exist; the run
+  /// keeps them (AddedNodes::owner) while the bus and the world source live.
+  std::function<AddedNodes(bus::Bus&, const sim::WorldSource&)> add_nodes;
 };
 
 struct ViewRecord {
@@ -99,6 +109,9 @@ inline PipelineResult run_pipeline(const PipelineSettings& settings) {
     world_config.lock_step_nodes.push_back(f.node_name);
     fusion_nodes.push_back(std::make_unique<FusionNode>(bus, f));
   }
+  AddedNodes added = settings.add_nodes ? settings.add_nodes(bus, *world) : AddedNodes{};
+  for (const std::string& name : added.lock_step_names)
+    world_config.lock_step_nodes.push_back(name);
 
   // Collectors: every message of interest, filed under its tick.
   msg::GroundTruth current;
