@@ -1,2 +1,3 @@
 add_subdirectory(metrics)
 add_subdirectory(prediction_data)
+add_subdirectory(pipeline)

@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "../fusion/pipeline_run.hpp"
+#include "cooperrisk/eval/perception_pipeline.hpp"
 
 namespace {
 
 using namespace cooperrisk;
 using namespace cooperrisk::fusion;
-using namespace cooperrisk::fusion::test;
+using namespace cooperrisk::eval;
 
 struct Options {
   std::string scenario = "crossroad_signal";

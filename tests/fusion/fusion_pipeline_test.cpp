@@ -7,10 +7,13 @@
 #include <cstdio>
 #include <set>
 
-#include "pipeline_run.hpp"
+#include "cooperrisk/eval/perception_pipeline.hpp"
+#include "cooperrisk/geometry/transform.hpp"
 
-namespace cooperrisk::fusion::test {
+namespace cooperrisk::fusion {
 namespace {
+
+using namespace cooperrisk::eval;
 
 std::string scenario(const std::string& name) {
   return std::string(COOPERRISK_SCENARIO_DIR) + "/" + name + ".yaml";
@@ -172,4 +175,4 @@ TEST(FusionPipeline, TrackIdsSurviveAnOcclusionOfTheEgoThatARoadsideUnitSees) {
 }
 
 }  // namespace
-}  // namespace cooperrisk::fusion::test
+}  // namespace cooperrisk::fusion

@@ -3,12 +3,10 @@
 # with the executable's ("risk_node_test.RiskNodeFixture.AReSentTickIsAnsweredAgain").
 #
 # The node on hand-built views, and the whole pipeline in one process through
-# tests/fusion/pipeline_run.hpp (world, agents, fusion and risk in lock-step).
+# eval/pipeline (world, agents, fusion and risk in lock-step).
 cooperrisk_risk_gtest(risk_node_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/risk_node_test.cpp
-                      LIBRARIES cooperrisk_risk_node cooperrisk_fusion_node cooperrisk_agent_node
-                                cooperrisk_world cooperrisk_metrics cooperrisk_geometry
-                                cooperrisk_core)
-target_include_directories(risk_node_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/fusion)
+                      LIBRARIES cooperrisk_risk_node cooperrisk_perception_pipeline
+                                cooperrisk_geometry cooperrisk_core)
 target_compile_definitions(risk_node_test PRIVATE
   COOPERRISK_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 

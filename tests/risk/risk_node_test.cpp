@@ -25,7 +25,7 @@
 #include "cooperrisk/core/config.hpp"
 #include "cooperrisk/prediction/map_predictor.hpp"
 #include "cooperrisk/sim/world_node.hpp"
-#include "pipeline_run.hpp"
+#include "cooperrisk/eval/perception_pipeline.hpp"
 
 namespace cooperrisk::risk {
 namespace {
@@ -442,7 +442,7 @@ TEST(RiskPipelineTest, PredictionsAndMapsForEveryEgoAtEveryTickInLockStep) {
   std::size_t objects = 0;
   double peak = 0.0;
   RiskNodeCounters counters;
-  fusion::test::PipelineSettings s;
+  eval::PipelineSettings s;
   s.scenario_file = std::string(COOPERRISK_SCENARIO_DIR) + "/crossroad_signal.yaml";
   s.duration_s = 3.0;
   s.fusions = {fusion::FusionNodeConfig{}};
@@ -469,13 +469,13 @@ TEST(RiskPipelineTest, PredictionsAndMapsForEveryEgoAtEveryTickInLockStep) {
                                       for (const float v : m.cells_f32)
                                         peak = std::max(peak, static_cast<double>(v));
                                     });
-    return fusion::test::AddedNodes{{"risk"}, stage};
+    return eval::AddedNodes{{"risk"}, stage};
   };
-  const fusion::test::PipelineResult r = fusion::test::run_pipeline(s);  // throws if not lock-step
+  const eval::PipelineResult r = eval::run_pipeline(s);  // throws if not lock-step
 
   const std::set<std::string> egos{"cav1", "cav2"};
   ASSERT_EQ(r.ticks.at("fusion").size(), 30u);
-  for (const fusion::test::ViewRecord& tick : r.ticks.at("fusion")) {
+  for (const eval::ViewRecord& tick : r.ticks.at("fusion")) {
     EXPECT_EQ(predicted[tick.truth.stamp_ns], egos) << "tick " << tick.truth.frame;
     EXPECT_EQ(mapped[tick.truth.stamp_ns], egos) << "tick " << tick.truth.frame;
   }

@@ -1,74 +1,23 @@
-#pragma once
-// The perception pipeline in one process, for the fusion measurements: the world node,
-// the scenario's agents (LiDAR + detector + V2X link) and one or more fusion nodes on the
-// in-process bus, in lock-step (each fusion node waits for every agent's report, the world
-// for every node's). The same real nodes run across processes over DDS in the system
-// tests; here a run is deterministic and needs no network.
-//
-// Measurements per fusion node and ego, at every tick (GT = the world's ground truth at
-// the tick, all objects inside the ego's evaluation range but the ego, REFERENCE.md §4):
-// AP@0.5 of the fused detections (before tracking), and the mean centre error of the
-// fused detections matched to GT (greedy by score, BEV IoU >= 0.5 or, for the position
-// error, centre distance <= 2 m).
+#include "cooperrisk/eval/perception_pipeline.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <functional>
-#include <map>
-#include <memory>
-#include <string>
-#include <vector>
+#include <stdexcept>
 
-#include "cooperrisk/agents/agent_node.hpp"
 #include "cooperrisk/bus/inproc_bus.hpp"
 #include "cooperrisk/core/config.hpp"
-#include "cooperrisk/eval/average_precision.hpp"
-#include "cooperrisk/fusion/fusion_node.hpp"
 #include "cooperrisk/geometry/bev_iou.hpp"
 #include "cooperrisk/geometry/transform.hpp"
-#include "cooperrisk/sim/world_node.hpp"
 
-namespace cooperrisk::fusion::test {
+namespace cooperrisk::eval {
 
-/// Nodes a caller adds to a run (e.g. the risk service), see PipelineSettings::add_nodes.
-struct AddedNodes {
-  std::vector<std::string> lock_step_names;  // the world waits for these too
-  std::shared_ptr<void> owner;               // released at the end of the run, before the bus
-};
+using fusion::FusionNode;
+using fusion::to_ego_frame;
 
-struct PipelineSettings {
-  std::string scenario_file;  // deploy/scenarios/<name>.yaml
-  double duration_s = 10.0;
-  agents::DetectorKind detector = agents::DetectorKind::kModel;
-  agents::LinkConfig link;  // every agent's
-  std::vector<FusionNodeConfig> fusions;
-  /// Optional: builds more nodes on the run's bus once the fusion nodes exist; the run
-  /// keeps them (AddedNodes::owner) while the bus and the world source live.
-  std::function<AddedNodes(bus::Bus&, const sim::WorldSource&)> add_nodes;
-};
-
-struct ViewRecord {
-  msg::GroundTruth truth;                                 // the tick's ground truth
-  std::map<std::string, msg::DetectionFrame> detections;  // per ego, ego frame
-  std::map<std::string, msg::FusedObjects> objects;       // per ego
-};
-
-struct PipelineResult {
-  /// Per fusion node (by node_name): one record per tick.
-  std::map<std::string, std::vector<ViewRecord>> ticks;
-  /// Agents' shared frames and CAVs' own frames as they were published, by tick stamp.
-  std::map<std::int64_t, std::vector<msg::DetectionFrame>> own_frames;
-  std::map<std::int64_t, std::vector<msg::DetectionFrame>> shared_frames;
-  std::vector<std::string> agent_ids;
-  std::map<std::string, FusionNodeCounters> fusion_counters;
-  double wall_s = 0.0;
-};
-
-inline std::vector<msg::Box3> ground_truth_in_view(const msg::GroundTruth& truth,
-                                                   const std::string& ego_id,
-                                                   const msg::Pose3& ego_pose,
-                                                   const EvaluationRange& range) {
+std::vector<msg::Box3> ground_truth_in_view(const msg::GroundTruth& truth,
+                                            const std::string& ego_id, const msg::Pose3& ego_pose,
+                                            const EvaluationRange& range) {
   std::vector<msg::Box3> boxes;
   for (const msg::GroundTruthObject& o : truth.objects) {
     if (o.agent_id == ego_id) continue;
@@ -80,9 +29,12 @@ inline std::vector<msg::Box3> ground_truth_in_view(const msg::GroundTruth& truth
   return boxes;
 }
 
-inline PipelineResult run_pipeline(const PipelineSettings& settings) {
+PipelineResult run_pipeline(const PipelineSettings& settings) {
   PipelineResult result;
-  auto scenario = config::load_file<sim::ScenarioConfig>(settings.scenario_file);
+  const sim::ScenarioConfig scenario =
+      settings.scenario_file.empty()
+          ? settings.scenario
+          : config::load_file<sim::ScenarioConfig>(settings.scenario_file);
   std::string error;
   std::unique_ptr<sim::WorldSource> world = sim::make_generated_world(scenario, &error);
   if (!world) throw std::runtime_error(error);
@@ -165,16 +117,9 @@ inline PipelineResult run_pipeline(const PipelineSettings& settings) {
   return result;
 }
 
-struct ViewScore {
-  eval::ApResult ap;
-  double mean_position_error_m = 0.0;  // fused detections within 2 m of a GT box
-  std::size_t position_matches = 0;
-  std::size_t views = 0;
-};
-
 /// AP@0.5 and centre error of one fusion node's fused detections over a run, all egos.
-inline ViewScore score_detections(const std::vector<ViewRecord>& ticks,
-                                  const EvaluationRange& range, std::size_t skip_ticks = 0) {
+ViewScore score_detections(const std::vector<ViewRecord>& ticks, const EvaluationRange& range,
+                           std::size_t skip_ticks) {
   ViewScore score;
   std::vector<eval::ApFrame> frames;
   double error_sum = 0.0;
@@ -212,7 +157,7 @@ inline ViewScore score_detections(const std::vector<ViewRecord>& ticks,
   return score;
 }
 
-inline FusionNodeConfig fusion_named(const std::string& name, PerceptionMode mode) {
+FusionNodeConfig fusion_named(const std::string& name, PerceptionMode mode) {
   FusionNodeConfig c;
   c.node_name = name;
   c.mode = mode;
@@ -221,4 +166,4 @@ inline FusionNodeConfig fusion_named(const std::string& name, PerceptionMode mod
   return c;
 }
 
-}  // namespace cooperrisk::fusion::test
+}  // namespace cooperrisk::eval

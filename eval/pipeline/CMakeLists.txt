@@ -1,0 +1,7 @@
+# The perception pipeline in one process (world, agents, fusion nodes on the in-process
+# bus, lock-step) and its scoring: used by the fusion tests, the sweep and the demo.
+add_library(cooperrisk_perception_pipeline STATIC src/perception_pipeline.cpp)
+target_include_directories(cooperrisk_perception_pipeline PUBLIC include)
+target_link_libraries(cooperrisk_perception_pipeline
+  PUBLIC cooperrisk_agent_node cooperrisk_fusion_node cooperrisk_world cooperrisk_metrics
+  PRIVATE cooperrisk_geometry cooperrisk_core cooperrisk_warnings)

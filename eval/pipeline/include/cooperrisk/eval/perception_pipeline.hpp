@@ -1,0 +1,89 @@
+#pragma once
+// The perception pipeline in one process, for measurements and the demo: the world node,
+// the scenario's agents (LiDAR + detector + V2X link) and one or more fusion nodes on the
+// in-process bus, in lock-step (each fusion node waits for every agent's report, the world
+// for every node's). The same real nodes run across processes over DDS in the system
+// tests; here a run is deterministic and needs no network.
+//
+// Measurements per fusion node and ego, at every tick (GT = the world's ground truth at
+// the tick, all objects inside the ego's evaluation range but the ego, REFERENCE.md §4):
+// AP@0.5 of the fused detections (before tracking), and the mean centre error of the
+// fused detections matched to GT (greedy by score, BEV IoU >= 0.5 or, for the position
+// error, centre distance <= 2 m).
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cooperrisk/agents/agent_node.hpp"
+#include "cooperrisk/eval/average_precision.hpp"
+#include "cooperrisk/fusion/fusion_node.hpp"
+#include "cooperrisk/sim/world_node.hpp"
+
+namespace cooperrisk::eval {
+
+using fusion::EvaluationRange;
+using fusion::FusionNodeConfig;
+using fusion::FusionNodeCounters;
+using fusion::PerceptionMode;
+
+/// Nodes a caller adds to a run (e.g. the risk service), see PipelineSettings::add_nodes.
+struct AddedNodes {
+  std::vector<std::string> lock_step_names;  // the world waits for these too
+  std::shared_ptr<void> owner;               // released at the end of the run, before the bus
+};
+
+struct PipelineSettings {
+  /// The scenario file (deploy/scenarios/<name>.yaml), or empty to use `scenario`.
+  std::string scenario_file;
+  sim::ScenarioConfig scenario;
+  double duration_s = 10.0;
+  agents::DetectorKind detector = agents::DetectorKind::kModel;
+  agents::LinkConfig link;  // every agent's
+  std::vector<FusionNodeConfig> fusions;
+  /// Optional: builds more nodes on the run's bus once the fusion nodes exist; the run
+  /// keeps them (AddedNodes::owner) while the bus and the world source live.
+  std::function<AddedNodes(bus::Bus&, const sim::WorldSource&)> add_nodes;
+};
+
+struct ViewRecord {
+  msg::GroundTruth truth;                                 // the tick's ground truth
+  std::map<std::string, msg::DetectionFrame> detections;  // per ego, ego frame
+  std::map<std::string, msg::FusedObjects> objects;       // per ego
+};
+
+struct PipelineResult {
+  /// Per fusion node (by node_name): one record per tick.
+  std::map<std::string, std::vector<ViewRecord>> ticks;
+  /// Agents' shared frames and CAVs' own frames as they were published, by tick stamp.
+  std::map<std::int64_t, std::vector<msg::DetectionFrame>> own_frames;
+  std::map<std::int64_t, std::vector<msg::DetectionFrame>> shared_frames;
+  std::vector<std::string> agent_ids;
+  std::map<std::string, FusionNodeCounters> fusion_counters;
+  double wall_s = 0.0;
+};
+
+struct ViewScore {
+  eval::ApResult ap;
+  double mean_position_error_m = 0.0;  // fused detections within 2 m of a GT box
+  std::size_t position_matches = 0;
+  std::size_t views = 0;
+};
+
+[[nodiscard]] std::vector<msg::Box3> ground_truth_in_view(const msg::GroundTruth& truth,
+                                                          const std::string& ego_id,
+                                                          const msg::Pose3& ego_pose,
+                                                          const EvaluationRange& range);
+
+[[nodiscard]] PipelineResult run_pipeline(const PipelineSettings& settings);
+
+[[nodiscard]] ViewScore score_detections(const std::vector<ViewRecord>& ticks,
+                                         const EvaluationRange& range, std::size_t skip_ticks = 0);
+
+/// A fusion node named `name` whose outputs go to `<name>/fused_objects` and
+/// `<name>/fused_detections` (several side by side on the same agents).
+[[nodiscard]] FusionNodeConfig fusion_named(const std::string& name, PerceptionMode mode);
+
+}  // namespace cooperrisk::eval
