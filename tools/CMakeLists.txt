@@ -2,7 +2,7 @@
 # (so tests can use them), a thin main.
 add_library(cooperrisk_tools STATIC
   src/bench_command.cpp src/bus_bench.cpp src/config_command.cpp src/demo_command.cpp
-  src/demo_scene.cpp
+  src/demo_perception.cpp src/demo_scene.cpp
   src/predict_eval_command.cpp
   src/demo_world.cpp src/echo.cpp src/scene_svg.cpp src/subprocess.cpp src/watch_command.cpp)
 target_include_directories(cooperrisk_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
@@ -15,6 +15,9 @@ configure_file(src/default_scenario.hpp.in generated/default_scenario.hpp @ONLY)
 target_link_libraries(cooperrisk_tools PUBLIC cooperrisk_bus_factory cooperrisk_world CLI11::CLI11
                       nlohmann_json::nlohmann_json PRIVATE cooperrisk_warnings)
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_prediction_registry cooperrisk_prediction_data cooperrisk_metrics)
+# The demo's perception-to-risk stage.
+target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_perception_pipeline cooperrisk_risk_node
+                      cooperrisk_prediction)
 
 add_executable(cooperrisk cooperrisk/main.cpp)
 target_link_libraries(cooperrisk PRIVATE cooperrisk_tools cooperrisk_warnings)

@@ -30,3 +30,17 @@ with tempfile.TemporaryDirectory() as out:
     svg = pathlib.Path(world["picture"]).read_text()
     if not svg.startswith("<svg") or svg.count("<rect") < 10 or "cav1" not in svg:
         sys.exit("world.svg is not a picture of the scene")
+    # The perception-to-risk stage: four agents, fusion (v2x and single) and the risk
+    # service in lock-step on the default scenario; V2X must beat the ego alone and every
+    # tick must give each ego a prediction and a risk map.
+    perception = json.loads((pathlib.Path(out) / "perception.json").read_text())
+    if not perception.get("ok") or perception.get("ticks") != 100:
+        sys.exit(f"perception stage: {perception}")
+    if not perception["ap_v2x"] > perception["ap_single"] > 0.0:
+        sys.exit(f"perception stage: AP v2x {perception['ap_v2x']} not above single {perception['ap_single']}")
+    if perception["risk_maps"] != 200 or perception["predictions"] != 200 or not perception["peak_risk"] > 0:
+        sys.exit(f"perception stage: predictions/maps missing: {perception}")
+    svg = pathlib.Path(perception["picture"]).read_text()
+    if not svg.startswith("<svg") or "fused track" not in svg:
+        sys.exit("perception.svg does not show the fused tracks")
+print("demo: ok")

@@ -16,6 +16,7 @@
 
 #include "commands.hpp"
 #include "cooperrisk/bus/bus_factory.hpp"
+#include "demo_perception.hpp"
 #include "demo_scene.hpp"
 #include "demo_world.hpp"
 #include "echo.hpp"
@@ -270,6 +271,30 @@ int run_demo(const std::string& output_dir) {
               << "\n";
   } else {
     std::cout << "\nworld: FAILED: " << world.value("error", std::string("ground truth lost"))
+              << "\n";
+    ok = false;
+  }
+
+  // Perception to risk maps: agents, fusion (v2x and single side by side), risk service.
+  nlohmann::json perception;
+  try {
+    perception = run_demo_perception(output_dir, kWorldSeconds);
+  } catch (const std::exception& e) {
+    perception = {{"ok", false}, {"error", e.what()}};
+  }
+  std::ofstream(std::filesystem::path(output_dir) / "perception.json")
+      << perception.dump(2) << "\n";
+  if (perception.value("ok", false)) {
+    std::cout << "perception: 4 agents -> fusion -> risk service, " << perception["ticks"]
+              << " ticks in " << std::setprecision(2) << perception["wall_seconds"].get<double>()
+              << " s wall; AP@0.5 v2x " << std::setprecision(3)
+              << perception["ap_v2x"].get<double>() << " vs ego alone "
+              << perception["ap_single"].get<double>() << "; " << perception["predictions"]
+              << " predictions and " << perception["risk_maps"]
+              << " risk maps (2 egos); picture: " << perception["picture"].get<std::string>()
+              << "\n";
+  } else {
+    std::cout << "perception: FAILED: " << perception.value("error", std::string("incomplete"))
               << "\n";
     ok = false;
   }

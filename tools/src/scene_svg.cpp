@@ -28,7 +28,7 @@ const char* class_colour(msg::ObjectClass c) {
 std::string scene_svg(const map::LaneGraph& graph,
                       const std::vector<msg::GroundTruthObject>& objects,
                       const std::vector<sim::AgentState>& agents, double half, double ppm,
-                      const std::string& title) {
+                      const std::string& title, const std::vector<msg::Box3>& outlines) {
   const double size = 2 * half * ppm;
   // Map (x east, y north) to SVG (x right, y down).
   auto px = [&](double x) { return (x + half) * ppm; };
@@ -73,6 +73,13 @@ std::string scene_svg(const map::LaneGraph& graph,
       << px(b.x_m) << "," << py(b.y_m) << ") rotate(" << -b.yaw_rad * 180.0 / M_PI << ")\"><title>"
       << o.object_id << (agent ? " " + o.agent_id : "") << "</title></rect>\n";
   }
+  for (const msg::Box3& b : outlines) {
+    s << "<rect x=\"" << -b.length_m / 2 * ppm << "\" y=\"" << -b.width_m / 2 * ppm << "\" width=\""
+      << b.length_m * ppm << "\" height=\"" << b.width_m * ppm
+      << "\" fill=\"none\" stroke=\"#1565c0\" stroke-width=\"1.5\" transform=\"translate("
+      << px(b.x_m) << "," << py(b.y_m) << ") rotate(" << -b.yaw_rad * 180.0 / M_PI
+      << ")\"><title>fused track</title></rect>\n";
+  }
   for (const sim::AgentState& a : agents) {
     const double x = px(a.pose.x_m), y = py(a.pose.y_m);
     if (a.kind == sim::AgentKind::kRsu) {
@@ -87,7 +94,8 @@ std::string scene_svg(const map::LaneGraph& graph,
   s << "<text x=\"6\" y=\"" << size + 17 << "\" font-family=\"sans-serif\" font-size=\"13\">"
     << title
     << "  (grey: cars, brown: trucks, yellow: buses, purple: cyclists, green: pedestrians, red: "
-       "CAVs, blue: RSUs)"
+       "CAVs, blue: RSUs"
+    << (outlines.empty() ? "" : "; blue outlines: fused tracks") << ")"
     << "</text>\n</svg>\n";
   return s.str();
 }
