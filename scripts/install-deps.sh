@@ -11,7 +11,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   # algorithms, config, logging, storage
   libeigen3-dev libpcl-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
-  nlohmann-json3-dev libsqlite3-dev libpng-dev libtinyxml2-dev
+  nlohmann-json3-dev libsqlite3-dev libpng-dev libtinyxml2-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )

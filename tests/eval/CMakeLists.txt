@@ -6,3 +6,7 @@ cooperrisk_add_gtest(eval_prediction_samples_test SOURCES prediction_samples_tes
                      LIBRARIES cooperrisk_prediction_data cooperrisk_core LABELS unit)
 target_compile_definitions(eval_prediction_samples_test PRIVATE
   COOPERRISK_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+find_package(ZLIB REQUIRED)  # the PNG test inflates with zlib
+cooperrisk_add_gtest(eval_render_test
+                     SOURCES render_raster_test.cpp render_png_test.cpp render_figure_test.cpp
+                     LIBRARIES cooperrisk_render ZLIB::ZLIB LABELS unit PREFIXED)
