@@ -4,6 +4,7 @@ add_library(cooperrisk_tools STATIC
   src/bench_command.cpp src/bus_bench.cpp src/config_command.cpp src/demo_command.cpp
   src/demo_perception.cpp src/demo_scene.cpp
   src/predict_eval_command.cpp
+  src/render_command.cpp
   src/demo_world.cpp src/echo.cpp src/scene_svg.cpp src/subprocess.cpp src/watch_command.cpp)
 target_include_directories(cooperrisk_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -18,6 +19,7 @@ target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_prediction_registry co
 # The demo's perception-to-risk stage.
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_perception_pipeline cooperrisk_risk_node
                       cooperrisk_prediction)
+target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_render cooperrisk_risk)
 
 add_executable(cooperrisk cooperrisk/main.cpp)
 target_link_libraries(cooperrisk PRIVATE cooperrisk_tools cooperrisk_warnings)

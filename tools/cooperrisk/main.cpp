@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   cooperrisk::tools::add_config_command(app, exit_code);
   cooperrisk::tools::add_watch_command(app, exit_code);
   cooperrisk::tools::add_predict_eval_command(app, exit_code);
+  cooperrisk::tools::add_render_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

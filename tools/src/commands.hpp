@@ -16,5 +16,6 @@ void add_watch_command(CLI::App& app, int& exit_code);
 /// `cooperrisk config defaults|check`.
 void add_config_command(CLI::App& app, int& exit_code);
 void add_predict_eval_command(CLI::App& app, int& exit_code);  ///< `cooperrisk predict-eval`
+void add_render_command(CLI::App& app, int& exit_code);  ///< `cooperrisk render`: risk-map PNGs
 
 }  // namespace cooperrisk::tools
