@@ -23,9 +23,9 @@
 
 #include "cooperrisk/bus/inproc_bus.hpp"
 #include "cooperrisk/core/config.hpp"
+#include "cooperrisk/eval/perception_pipeline.hpp"
 #include "cooperrisk/prediction/map_predictor.hpp"
 #include "cooperrisk/sim/world_node.hpp"
-#include "cooperrisk/eval/perception_pipeline.hpp"
 
 namespace cooperrisk::risk {
 namespace {
@@ -122,8 +122,13 @@ struct RiskNodeFixture : ::testing::Test {
   bus::InProcessBus bus{clock};
   bus::Publisher<msg::GroundTruth> truth_pub =
       bus.advertise<msg::GroundTruth>("v2x/ground_truth", bus::QoS::reliable());
+  // As the fusion node's writer: transient-local, the newest view per ego kept.
   bus::Publisher<msg::FusedObjects> views_pub =
-      bus.advertise<msg::FusedObjects>("v2x/fused_objects", bus::QoS::reliable());
+      bus.advertise<msg::FusedObjects>("v2x/fused_objects", bus::QoS::latched(1));
+  /// A fresh writer (a restarted fusion server): its history starts empty.
+  void restart_fusion_writer() {
+    views_pub = bus.advertise<msg::FusedObjects>("v2x/fused_objects", bus::QoS::latched(1));
+  }
   bus::Publisher<msg::Status> status_pub =
       bus.advertise<msg::Status>("v2x/status", bus::QoS::reliable());
   std::vector<msg::PredictionSet> predictions;
@@ -198,6 +203,7 @@ TEST_F(RiskNodeFixture, MapsAreQuantisedToUint16WhenConfiguredAndSkippedWhenOff)
   EXPECT_GT(cell_at(maps[0], 0, 10.1, 0.1), 1.0);
 
   node.reset();
+  restart_fusion_writer();  // else the new node gets the last view replayed (transient-local)
   c.publish_maps = false;
   node = make_node(c);
   views_pub.publish(view_of("cav1", 1, {car(1, 10.0, 0.0, 5.0, stamp_of(1))}));
@@ -269,6 +275,7 @@ TEST_F(RiskNodeFixture, EgoSpeedComesFromTheGroundTruthElseFromPoseDifferences) 
 
   // From the ground truth: 10 m/s from the first view on, the same map as above.
   node.reset();
+  restart_fusion_writer();
   node = make_node();
   publish_truth(0, {{"cav1", 10.0}});
   drain();

@@ -43,6 +43,11 @@ bool in_range(const EvaluationRange& r, const msg::Box3& b) {
 // our reader matched after it was published) and room for a burst of every agent.
 bus::QoS frame_qos() { return bus::QoS::latched(8); }
 
+// The views: the newest one per ego is kept for late joiners (transient-local), so a risk
+// service whose reader matched after the view was published (DDS discovery at start-up)
+// still gets it instead of waiting for the next tick.
+bus::QoS views_qos() { return bus::QoS::latched(1); }
+
 std::string prefixed(std::string_view prefix, const std::optional<std::string>& error) {
   return std::string(prefix) + "." + *error;
 }
@@ -110,8 +115,7 @@ FusionNode::FusionNode(bus::Bus& bus, const FusionNodeConfig& config)
       shared_gate_(
           (validate(config) ? throw std::invalid_argument(*validate(config)) : 0, config.gate)),
       ego_gate_(config.gate),
-      objects_pub_(
-          bus.advertise<msg::FusedObjects>(config.fused_objects_topic, bus::QoS::reliable())),
+      objects_pub_(bus.advertise<msg::FusedObjects>(config.fused_objects_topic, views_qos())),
       detections_pub_(
           bus.advertise<msg::DetectionFrame>(config.fused_detections_topic, bus::QoS::reliable())),
       status_pub_(bus.advertise<msg::Status>("v2x/status", bus::QoS::reliable())),

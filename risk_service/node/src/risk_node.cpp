@@ -76,7 +76,9 @@ RiskNode::RiskNode(bus::Bus& bus, const RiskNodeConfig& config,
       maps_pub_(bus.advertise<msg::RiskMap>(config.risk_map_topic, bus::QoS::reliable(2))),
       status_pub_(bus.advertise<msg::Status>("v2x/status", bus::QoS::reliable())),
       views_sub_(bus.subscribe<msg::FusedObjects>(
-          config.fused_objects_topic, bus::QoS::reliable(),
+          // Transient-local like the fusion node's writer: the newest view of every ego
+          // reaches us even when we matched after it was published.
+          config.fused_objects_topic, bus::QoS::latched(4),
           [this](const msg::FusedObjects& v, const bus::SampleInfo&) { process_view(v); })),
       truth_sub_(bus.subscribe<msg::GroundTruth>(
           "v2x/ground_truth", bus::QoS::reliable(),
