@@ -132,6 +132,17 @@ with tempfile.TemporaryDirectory() as tmp:
     bad_ego = render("--scenario", str(scenario), "--at", "8", "--ego", "cav9", "--out", tmp)
     if bad_ego.returncode != 2 or "--ego cav9" not in bad_ego.stderr or "cav1" not in bad_ego.stderr:
         problems.append(f"unknown ego: exit {bad_ego.returncode}, {bad_ego.stderr!r}")
+    # The fusion server's objects (the whole pipeline in one process) instead of the truth.
+    fused_dir = pathlib.Path(tmp) / "fused"
+    fused = render("--scenario", str(scenario), "--at", "5", "--fused", "--json", "--out", fused_dir)
+    if fused.returncode != 0:
+        problems.append(f"--fused: exit {fused.returncode}: {fused.stderr}")
+    else:
+        f = json.loads(fused.stdout.strip().splitlines()[-1])
+        if f.get("objects_from") != "fused" or f.get("objects", 0) == 0 or len(f.get("files", [])) != 8:
+            problems.append(f"--fused: {f}")
+        elif not all(pathlib.Path(name).read_bytes().startswith(b"\x89PNG") for name in f["files"]):
+            problems.append("--fused: not PNG files")
     late = render("--scenario", str(scenario), "--at", "100", "--out", tmp)
     if late.returncode != 2 or "--at" not in late.stderr or "crossroad_signal.yaml" not in late.stderr:
         problems.append(f"time outside the run: exit {late.returncode}, {late.stderr!r}")

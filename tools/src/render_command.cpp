@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "cooperrisk/core/config.hpp"
+#include "cooperrisk/eval/perception_pipeline.hpp"
 #include "cooperrisk/eval/png.hpp"
 #include "cooperrisk/eval/prediction_samples.hpp"
 #include "cooperrisk/eval/risk_figure.hpp"
@@ -40,6 +41,8 @@ struct RenderOptions {
   std::string out_dir = "out/render";
   int scale = 3;
   bool json = false;
+  /// Draw and predict the fusion server's tracked objects instead of the ground truth.
+  bool fused = false;
 };
 
 // The risk node's `risk:` and `risk_map:` sections (risk_service/risk/README.md keys).
@@ -187,6 +190,44 @@ EgoTruth ego_truth(const eval::WorldRecording& rec, const eval::PredictionSample
           state->vx_mps * std::cos(yaw) + state->vy_mps * std::sin(yaw)};
 }
 
+// The ego's view as the fusion server built it at the tick nearest --at: the whole
+// perception pipeline (world, the scenario's agents with the detector error model and a
+// 100 ms / 0.2 m / 0.2 deg link, the fusion server) in one process, in lock-step.
+struct FusedView {
+  msg::FusedObjects view;
+  double t_s = 0.0;
+  double ego_speed_mps = 0.0;  // ground truth, along the ego's heading
+  eval::EgoBox ego_box;
+};
+
+FusedView fused_view_at(const RenderOptions& o, const WorldSpec& spec) {
+  if (spec.config.world != sim::WorldKind::kGenerated)
+    throw InputError("--fused: " + spec.path + " is not a generated scenario (world: generated)");
+  eval::PipelineSettings s;
+  s.scenario = spec.config;
+  s.duration_s = o.at_s + 0.05;  // the tick at --at is the last one
+  s.link.latency_fixed_s = 0.1;
+  s.link.position_noise_m = 0.2;
+  s.link.heading_noise_deg = 0.2;
+  s.fusions = {eval::FusionNodeConfig{}};
+  const eval::PipelineResult r = eval::run_pipeline(s);
+  const std::vector<eval::ViewRecord>& ticks = r.ticks.at(s.fusions.front().node_name);
+  for (auto tick = ticks.rbegin(); tick != ticks.rend(); ++tick) {
+    const auto view = o.ego.empty() ? tick->objects.begin() : tick->objects.find(o.ego);
+    if (view == tick->objects.end()) continue;
+    FusedView out{view->second, static_cast<double>(tick->truth.stamp_ns) * 1e-9, 0.0, {}};
+    for (const msg::GroundTruthObject& g : tick->truth.objects) {
+      if (g.agent_id != view->first) continue;
+      const double yaw = view->second.ego_pose.yaw_rad;
+      out.ego_speed_mps = g.vx_mps * std::cos(yaw) + g.vy_mps * std::sin(yaw);
+      out.ego_box = {g.box.length_m, g.box.width_m};
+    }
+    return out;
+  }
+  throw InputError("--fused: no view of " + (o.ego.empty() ? std::string("any ego") : o.ego) +
+                   " up to --at " + fixed(o.at_s) + " s in " + spec.path);
+}
+
 struct Written {
   std::vector<std::string> files;
   std::vector<double> max_risk;
@@ -224,33 +265,47 @@ int run_render(const RenderOptions& o) {
     std::string error;
     const auto world = sim::make_world(spec.config, spec.path, &error);
     if (world == nullptr) throw InputError(spec.path + ": " + error);
-    eval::SampleConfig sc;
-    sc.ego_id = o.ego;
-    const eval::WorldRecording rec = record_to(o, spec, *world, sc);
-    check_ego(o, spec, rec);
-    const eval::SampleSet set = eval::make_samples(rec, sc);
-    const eval::PredictionSample& sample = nearest_sample(o, spec, set, sc);
-
-    const prediction::PredictionInput input{sample.ego_id, sample.stamp_ns, sample.ego_pose,
-                                            sample.objects, world->lane_graph()};
+    eval::RiskFigureScene scene;
+    scene.scenario = spec.label;
+    scene.predictor = o.predictor;
+    scene.lanes = world->lane_graph();
+    double ego_speed_mps = 0.0;
+    std::int64_t stamp_ns = 0;
+    if (o.fused) {
+      const FusedView fused = fused_view_at(o, spec);
+      scene.ego_id = fused.view.ego_id;
+      scene.time_s = fused.t_s;
+      scene.ego_pose = fused.view.ego_pose;
+      scene.ego = fused.ego_box;
+      scene.objects = fused.view.objects;
+      scene.object_source = eval::ObjectSource::kFused;
+      ego_speed_mps = fused.ego_speed_mps;
+      stamp_ns = fused.view.stamp_ns;
+    } else {
+      eval::SampleConfig sc;
+      sc.ego_id = o.ego;
+      const eval::WorldRecording rec = record_to(o, spec, *world, sc);
+      check_ego(o, spec, rec);
+      const eval::SampleSet set = eval::make_samples(rec, sc);
+      const eval::PredictionSample& sample = nearest_sample(o, spec, set, sc);
+      const EgoTruth ego = ego_truth(rec, sample);
+      scene.ego_id = sample.ego_id;
+      scene.time_s = sample.t_s;
+      scene.ego_pose = sample.ego_pose;
+      scene.ego = ego.box;
+      scene.objects = sample.objects;
+      scene.object_source = eval::ObjectSource::kGroundTruth;
+      ego_speed_mps = ego.speed_mps;
+      stamp_ns = sample.stamp_ns;
+    }
+    const prediction::PredictionInput input{scene.ego_id, stamp_ns, scene.ego_pose, scene.objects,
+                                            world->lane_graph()};
     const prediction::PredictionResult predicted = predictor->predict(input);
     if (!predicted.error.empty())
       std::cerr << "cooperrisk render: predictor: " << predicted.error << "\n";
-    const EgoTruth ego = ego_truth(rec, sample);
     risk::RiskMapBuilder builder(risk_config.risk, risk_config.risk_map);
-    const risk::RiskMapResult built = builder.build(predicted.set, {0.0, 0.0, 0.0, ego.speed_mps});
-
-    eval::RiskFigureScene scene;
-    scene.scenario = spec.label;
-    scene.ego_id = sample.ego_id;
-    scene.time_s = sample.t_s;
-    scene.predictor = o.predictor;
+    const risk::RiskMapResult built = builder.build(predicted.set, {0.0, 0.0, 0.0, ego_speed_mps});
     scene.map = built.map;
-    scene.ego_pose = sample.ego_pose;
-    scene.lanes = world->lane_graph();
-    scene.ego = ego.box;
-    scene.objects = sample.objects;
-    scene.object_source = eval::ObjectSource::kGroundTruth;
     scene.predictions = predicted.set;
     const Written written = write_figures(o, scene);
 
@@ -258,11 +313,12 @@ int run_render(const RenderOptions& o) {
     for (const auto& object : predicted.set.objects) modes += object.modes.size();
     if (o.json) {
       const nlohmann::json j = {{"scenario", spec.label},
-                                {"ego", sample.ego_id},
-                                {"t_s", sample.t_s},
+                                {"ego", scene.ego_id},
+                                {"t_s", scene.time_s},
                                 {"predictor", o.predictor},
-                                {"ego_speed_mps", ego.speed_mps},
-                                {"objects", sample.objects.size()},
+                                {"objects_from", o.fused ? "fused" : "ground_truth"},
+                                {"ego_speed_mps", ego_speed_mps},
+                                {"objects", scene.objects.size()},
                                 {"modes", modes},
                                 {"rejected", built.rejected.size()},
                                 {"step_times_s", built.map.step_times_s},
@@ -272,9 +328,10 @@ int run_render(const RenderOptions& o) {
     } else {
       for (const std::string& f : written.files) std::cout << f << "\n";
       const double top = *std::max_element(written.max_risk.begin(), written.max_risk.end());
-      std::cout << spec.label << ", " << sample.ego_id << " at " << fixed(sample.t_s) << " s ("
-                << fixed(ego.speed_mps) << " m/s), " << o.predictor << ": " << sample.objects.size()
-                << " objects, " << modes << " modes, max risk " << eval::format_value(top) << "\n";
+      std::cout << spec.label << ", " << scene.ego_id << " at " << fixed(scene.time_s) << " s ("
+                << fixed(ego_speed_mps) << " m/s), " << o.predictor << ": " << scene.objects.size()
+                << (o.fused ? " fused" : " ground-truth") << " objects, " << modes
+                << " modes, max risk " << eval::format_value(top) << "\n";
     }
   } catch (const InputError& e) {
     std::cerr << "cooperrisk render: " << e.what() << "\n";
@@ -307,6 +364,9 @@ void add_render_command(CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::Range(1, 16));
   cmd->add_flag("--json", o->json, "one JSON line instead of text");
+  cmd->add_flag("--fused", o->fused,
+                "objects from the fusion server (the whole pipeline in one process, detector "
+                "error model, 100 ms / 0.2 m / 0.2 deg link) instead of the ground truth");
   cmd->callback([o, &exit_code] { exit_code = run_render(*o); });
 }
 
