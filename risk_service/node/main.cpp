@@ -101,15 +101,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (auto e = risk::validate(config)) throw std::invalid_argument(source + ": " + *e);
-    const config::Node settings = config.predictor_config.empty()
-                                      ? config::parse_string("", "<defaults>")
-                                      : config::parse_file(config.predictor_config);
-    try {
-      predictor = prediction::make_predictor(config.predictor, settings);
-    } catch (const std::invalid_argument& e) {
-      const std::string where = config.predictor_config.empty() ? source : config.predictor_config;
-      throw std::invalid_argument(where + ": " + e.what());
-    }
+    predictor =
+        prediction::make_predictor_from_file(config.predictor, config.predictor_config, source);
     if (!config.scenario.empty()) {
       const auto scenario = config::load_file<sim::ScenarioConfig>(config.scenario);
       std::string error;

@@ -84,15 +84,10 @@ WorldSpec world_spec(const RenderOptions& o) {
 }
 
 std::unique_ptr<prediction::Predictor> load_predictor(const RenderOptions& o) {
-  const config::Node settings = o.predictor_config.empty() ? config::parse_string("", "<defaults>")
-                                                           : config::parse_file(o.predictor_config);
   try {
-    auto predictor = prediction::make_predictor(o.predictor, settings);
-    if (predictor == nullptr) throw InputError("--predictor " + o.predictor + ": not created");
-    return predictor;
+    return prediction::make_predictor_from_file(o.predictor, o.predictor_config, "--predictor");
   } catch (const std::invalid_argument& e) {
-    throw InputError((o.predictor_config.empty() ? "--predictor" : o.predictor_config) + ": " +
-                     e.what());
+    throw InputError(e.what());
   }
 }
 

@@ -34,6 +34,20 @@ std::unique_ptr<Predictor> make_predictor(std::string_view name, const config::N
   return entry(name).make(settings);
 }
 
+std::unique_ptr<Predictor> make_predictor_from_file(std::string_view name,
+                                                    const std::string& settings_file,
+                                                    std::string_view source_without_file) {
+  const config::Node settings = settings_file.empty() ? config::parse_string("", "<defaults>")
+                                                      : config::parse_file(settings_file);
+  try {
+    return make_predictor(name, settings);
+  } catch (const std::invalid_argument& e) {
+    const std::string source =
+        settings_file.empty() ? std::string(source_without_file) : settings_file;
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+}
+
 std::string default_settings_yaml(std::string_view name) {
   return entry(name).default_settings_yaml();
 }

@@ -34,6 +34,13 @@ namespace cooperrisk::prediction {
 [[nodiscard]] std::unique_ptr<Predictor> make_predictor(std::string_view name,
                                                         const config::Node& settings);
 
+/// make_predictor() with the settings read from the YAML file `settings_file` (empty = all
+/// defaults): what every command-line tool does. std::invalid_argument messages start
+/// with the file, or with `source_without_file` when there is none (e.g. "--predictor");
+/// YAML problems throw config::ConfigError naming the file, line and key.
+[[nodiscard]] std::unique_ptr<Predictor> make_predictor_from_file(
+    std::string_view name, const std::string& settings_file, std::string_view source_without_file);
+
 /// The reference YAML of predictor `name`'s settings (its config struct's defaults with
 /// help comments), for --print-default-config and the README. Throws like make_predictor.
 [[nodiscard]] std::string default_settings_yaml(std::string_view name);
