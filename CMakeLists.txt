@@ -36,6 +36,7 @@ add_subdirectory(sim)
 add_subdirectory(agents)
 add_subdirectory(fusion_server)
 add_subdirectory(risk_service)
+add_subdirectory(planner)
 add_subdirectory(eval)
 add_subdirectory(tools)
 

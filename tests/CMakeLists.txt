@@ -25,6 +25,7 @@ add_subdirectory(sim)
 add_subdirectory(agents)
 add_subdirectory(fusion)
 add_subdirectory(risk)
+add_subdirectory(planner)
 add_subdirectory(eval)
 
 cooperrisk_add_gtest(msg_validate_test SOURCES msg/validate_test.cpp

@@ -1,0 +1,3 @@
+# Planner tests (planner/): the MPC, its risk sources and the planner node.
+cooperrisk_add_gtest(planner_mpc_test PREFIXED SOURCES mpc_test.cpp reference_path_test.cpp
+                     LIBRARIES cooperrisk_planner LABELS unit)
