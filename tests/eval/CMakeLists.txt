@@ -2,6 +2,8 @@ cooperrisk_add_gtest(eval_average_precision_test SOURCES average_precision_test.
                      LIBRARIES cooperrisk_metrics cooperrisk_core LABELS unit)
 cooperrisk_add_gtest(eval_prediction_metrics_test SOURCES prediction_metrics_test.cpp
                      LIBRARIES cooperrisk_metrics LABELS unit)
+cooperrisk_add_gtest(eval_planning_metrics_test SOURCES planning_metrics_test.cpp
+                     LIBRARIES cooperrisk_metrics LABELS unit)
 cooperrisk_add_gtest(eval_prediction_samples_test SOURCES prediction_samples_test.cpp
                      LIBRARIES cooperrisk_prediction_data cooperrisk_core LABELS unit)
 target_compile_definitions(eval_prediction_samples_test PRIVATE
