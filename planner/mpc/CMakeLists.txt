@@ -7,4 +7,5 @@ target_include_directories(cooperrisk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_features(cooperrisk_planner PUBLIC cxx_std_20)
 target_link_libraries(cooperrisk_planner PUBLIC cooperrisk_msg cooperrisk_map cooperrisk_risk
                       PRIVATE cooperrisk_warnings)
+target_sources(cooperrisk_planner PRIVATE src/risk_map_field.cpp)
 target_sources(cooperrisk_planner PRIVATE src/analytic_risk.cpp src/mpc.cpp src/reference_path.cpp)
