@@ -104,6 +104,7 @@ INSTANTIATE_TEST_SUITE_P(
 std::vector<std::uint8_t> risk_map_payload(std::uint32_t declared_cells) {
   CdrBuilder w;
   w.string("cav1").i64(1).i64(1);       // ego_id, stamp_ns, capture_stamp_ns
+  for (int i = 0; i < 6; ++i) w.f64(0.0);  // ego_pose
   w.f64(0.0).f64(0.0).f64(0.5);         // origin_x_m, origin_y_m, cell_size_m
   w.u32(1).u32(1);                      // cols, rows
   w.u32(1).f64(0.0);                    // step_times_s = {0.0}

@@ -132,6 +132,7 @@ void RiskNode::serve(const msg::FusedObjects& view, EgoCounters& ego, Timing& ti
   set.ego_id = view.ego_id;
   set.stamp_ns = view.stamp_ns;
   set.capture_stamp_ns = view.capture_stamp_ns;
+  set.ego_pose = view.ego_pose;
   set.predictor = std::string(predictor_->name());
   if (set.objects.size() < view.objects.size())
     counters_.objects_rejected += view.objects.size() - set.objects.size();

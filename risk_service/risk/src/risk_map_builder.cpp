@@ -278,6 +278,7 @@ RiskMapResult RiskMapBuilder::build(const msg::PredictionSet& predictions, const
   map.ego_id = predictions.ego_id;
   map.stamp_ns = predictions.stamp_ns;
   map.capture_stamp_ns = predictions.capture_stamp_ns;
+  map.ego_pose = predictions.ego_pose;
   map.origin_x_m = map_config_.origin_x_m;
   map.origin_y_m = map_config_.origin_y_m;
   map.cell_size_m = map_config_.cell_size_m;

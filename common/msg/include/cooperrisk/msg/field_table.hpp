@@ -35,10 +35,10 @@
 #define COOPERRISK_FIELDS_PredictedMode(F) F(weight) F(steps)
 #define COOPERRISK_FIELDS_ObjectPrediction(F) F(track_id) F(object_class) F(modes)
 #define COOPERRISK_FIELDS_PredictionSet(F) \
-  F(ego_id) F(stamp_ns) F(capture_stamp_ns) F(joint_modes) F(predictor) F(objects)
+  F(ego_id) F(stamp_ns) F(capture_stamp_ns) F(ego_pose) F(joint_modes) F(predictor) F(objects)
 #define COOPERRISK_FIELDS_RiskMap(F)                                                 \
-  F(ego_id) F(stamp_ns) F(capture_stamp_ns) F(origin_x_m) F(origin_y_m) F(cell_size_m) \
-  F(cols) F(rows) F(step_times_s) F(encoding) F(scale) F(cells_f32) F(cells_u16)
+  F(ego_id) F(stamp_ns) F(capture_stamp_ns) F(ego_pose) F(origin_x_m) F(origin_y_m)     \
+  F(cell_size_m) F(cols) F(rows) F(step_times_s) F(encoding) F(scale) F(cells_f32) F(cells_u16)
 #define COOPERRISK_FIELDS_PlanState(F) \
   F(t_s) F(s_m) F(v_mps) F(l_m) F(phi_rad) F(x_m) F(y_m) F(yaw_rad)
 #define COOPERRISK_FIELDS_PlanControl(F) F(accel_mps2) F(steer_rad)

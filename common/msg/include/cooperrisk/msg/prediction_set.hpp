@@ -41,6 +41,7 @@ struct PredictionSet {
   std::string ego_id;
   std::int64_t stamp_ns = 0;
   std::int64_t capture_stamp_ns = 0;
+  Pose3 ego_pose;            ///< world pose of the ego frame (of the view predicted)
   bool joint_modes = false;  ///< when set, mode j of every object is scene hypothesis j
   std::string predictor;     ///< registry name of the predictor that made it
   std::vector<ObjectPrediction> objects;

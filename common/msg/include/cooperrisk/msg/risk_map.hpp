@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "cooperrisk/msg/geometry.hpp"
+
 namespace cooperrisk::msg {
 
 enum class CellEncoding : std::uint32_t {
@@ -20,6 +22,7 @@ struct RiskMap {
   std::string ego_id;
   std::int64_t stamp_ns = 0;
   std::int64_t capture_stamp_ns = 0;
+  Pose3 ego_pose;  ///< world pose of the ego frame the grid is in
   double origin_x_m = 0.0;
   double origin_y_m = 0.0;
   double cell_size_m = 0.0;
