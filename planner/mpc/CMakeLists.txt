@@ -8,4 +8,5 @@ target_compile_features(cooperrisk_planner PUBLIC cxx_std_20)
 target_link_libraries(cooperrisk_planner PUBLIC cooperrisk_msg cooperrisk_map cooperrisk_risk
                       PRIVATE cooperrisk_warnings)
 target_sources(cooperrisk_planner PRIVATE src/risk_map_field.cpp)
-target_sources(cooperrisk_planner PRIVATE src/analytic_risk.cpp src/mpc.cpp src/reference_path.cpp)
+target_sources(cooperrisk_planner PRIVATE src/analytic_risk.cpp src/mpc.cpp src/reference_path.cpp
+                       src/routes.cpp)
