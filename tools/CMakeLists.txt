@@ -5,6 +5,7 @@ add_library(cooperrisk_tools STATIC
   src/demo_perception.cpp src/demo_scene.cpp
   src/predict_eval_command.cpp
   src/render_command.cpp
+  src/record_command.cpp src/replay_command.cpp
   src/demo_world.cpp src/echo.cpp src/scene_svg.cpp src/subprocess.cpp src/watch_command.cpp)
 target_include_directories(cooperrisk_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -20,6 +21,10 @@ target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_prediction_registry co
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_perception_pipeline cooperrisk_risk_node
                       cooperrisk_prediction)
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_render cooperrisk_risk)
+# record and replay (SQLite recordings); the version goes into run_metadata.
+target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_recorder)
+set_property(SOURCE src/record_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             COOPERRISK_VERSION="${PROJECT_VERSION}")
 
 add_executable(cooperrisk cooperrisk/main.cpp)
 target_link_libraries(cooperrisk PRIVATE cooperrisk_tools cooperrisk_warnings)

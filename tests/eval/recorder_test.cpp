@@ -313,7 +313,7 @@ TEST_F(RecorderTest, ForeignAndDamagedFilesGiveOneClearError) {
   // The writer refuses to overwrite unless told to.
   auto again = RecordingWriter::create(newer, {}, clock_);
   ASSERT_FALSE(again.ok());
-  EXPECT_EQ(again.error(), newer + ": exists (choose another file or overwrite it)");
+  EXPECT_EQ(again.error(), newer + ": file exists");
   EXPECT_TRUE(RecordingWriter::create(newer, {}, clock_, {.overwrite = true}).ok());
 }
 

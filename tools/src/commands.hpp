@@ -17,5 +17,9 @@ void add_watch_command(CLI::App& app, int& exit_code);
 void add_config_command(CLI::App& app, int& exit_code);
 void add_predict_eval_command(CLI::App& app, int& exit_code);  ///< `cooperrisk predict-eval`
 void add_render_command(CLI::App& app, int& exit_code);  ///< `cooperrisk render`: risk-map PNGs
+/// `cooperrisk record`: every topic into a SQLite recording (eval/recorder).
+void add_record_command(CLI::App& app, int& exit_code);
+/// `cooperrisk replay`: a recording published again with its original timing.
+void add_replay_command(CLI::App& app, int& exit_code);
 
 }  // namespace cooperrisk::tools

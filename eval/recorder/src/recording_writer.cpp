@@ -178,7 +178,7 @@ Result<std::unique_ptr<RecordingWriter>> RecordingWriter::create(
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) {
     if (!options.overwrite)
-      return RecordingError{path + ": exists (choose another file or overwrite it)"};
+      return RecordingError{path + ": file exists"};
     for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
       std::filesystem::remove(path + suffix, ec);
       if (ec) return RecordingError{path + suffix + ": cannot remove: " + ec.message()};

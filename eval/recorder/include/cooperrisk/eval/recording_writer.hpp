@@ -35,7 +35,7 @@ struct RecordingWriterOptions {
 class RecordingWriter {
  public:
   /// Creates `path` with the schema and the run's metadata (committed before this
-  /// returns). Fails naming the path when the file exists (without `overwrite`), when
+  /// returns). Fails naming the path when the file exists ("<path>: file exists", without `overwrite`), when
   /// it cannot be created, or on any SQLite error. `wall_clock` stamps the run's
   /// start and end and times the commit interval; it must outlive the writer.
   static Result<std::unique_ptr<RecordingWriter>> create(
