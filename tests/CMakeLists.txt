@@ -80,9 +80,12 @@ add_test(NAME system_predict_eval
 add_test(NAME system_render
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_render.py
          $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy)
+add_test(NAME system_record_replay
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_record.py
+         $<TARGET_FILE:cooperrisk-world> $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy/scenarios)
 set_tests_properties(system_demo system_bench_bus_every_vendor_pair system_config_cli system_world_lockstep
                      system_agents_lockstep system_fusion_lockstep system_predict_eval
-                     system_risk_lockstep system_render
+                     system_risk_lockstep system_render system_record_replay
                      PROPERTIES LABELS system TIMEOUT 600)
 
 if(COOPERRISK_BUILD_BENCHMARKS)
