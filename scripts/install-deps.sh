@@ -14,6 +14,9 @@ packages=(
   nlohmann-json3-dev libsqlite3-dev libpng-dev libtinyxml2-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # training of the learned predictors (cooperrisk-train, tools/train; optional at build
+  # time: without it the trainer and the libtorch parity tests are skipped)
+  libtorch-dev
 )
 
 missing=()

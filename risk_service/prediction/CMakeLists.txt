@@ -18,6 +18,20 @@ target_compile_features(cooperrisk_prediction PUBLIC cxx_std_20)
 target_link_libraries(cooperrisk_prediction PUBLIC cooperrisk_map cooperrisk_msg
                       PRIVATE cooperrisk_geometry cooperrisk_warnings)
 
+# The learned predictors' inference (lstm, cooperrisk, cooperrisk_marginal): Eigen only,
+# weights from safetensors files (docs/models.md). The trainer (tools/train) shares the
+# feature code and the file format; libtorch is never linked here.
+find_package(Eigen3 REQUIRED NO_MODULE)
+add_library(cooperrisk_prediction_learned STATIC
+  src/learned/safetensors.cpp)
+add_library(cooperrisk::prediction_learned ALIAS cooperrisk_prediction_learned)
+target_include_directories(cooperrisk_prediction_learned PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(cooperrisk_prediction_learned PUBLIC
+  COOPERRISK_MODEL_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
+target_link_libraries(cooperrisk_prediction_learned
+  PUBLIC cooperrisk_prediction Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json cooperrisk_warnings)
+
 # Every file in src/registry/ holds one self-registering predictor (a static object that
 # nothing references). The glob (re-checked at build time) makes adding a predictor a
 # one-file change; WHOLE_ARCHIVE keeps the linker from dropping those objects.

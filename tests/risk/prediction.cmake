@@ -35,3 +35,9 @@ if(COOPERRISK_BUILD_BENCHMARKS)
   add_test(NAME bench_prediction_smoke COMMAND cooperrisk_prediction_bench --benchmark_min_time=0.01)
   set_tests_properties(bench_prediction_smoke PROPERTIES LABELS unit)
 endif()
+
+# Learned predictors (lstm, cooperrisk, cooperrisk_marginal): safetensors, features and
+# the Eigen inference without libtorch.
+cooperrisk_add_gtest(prediction_safetensors_test PREFIXED LABELS unit
+                     SOURCES ${CMAKE_CURRENT_LIST_DIR}/prediction_safetensors_test.cpp
+                     LIBRARIES cooperrisk_prediction_learned)
