@@ -2,8 +2,8 @@
 # (so tests can use them), a thin main.
 add_library(cooperrisk_tools STATIC
   src/bench_command.cpp src/bus_bench.cpp src/config_command.cpp src/demo_command.cpp
-  src/demo_perception.cpp src/demo_scene.cpp
-  src/predict_eval_command.cpp
+  src/demo_perception.cpp src/demo_planning.cpp src/demo_scene.cpp
+  src/plan_eval_command.cpp src/predict_eval_command.cpp
   src/render_command.cpp
   src/record_command.cpp src/replay_command.cpp
   src/demo_world.cpp src/echo.cpp src/scene_svg.cpp src/subprocess.cpp src/watch_command.cpp)
@@ -21,6 +21,8 @@ target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_prediction_registry co
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_perception_pipeline cooperrisk_risk_node
                       cooperrisk_prediction)
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_render cooperrisk_risk)
+# plan-eval: the pipeline with planners.
+target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_planning_run)
 # record and replay (SQLite recordings); the version goes into run_metadata.
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_recorder)
 set_property(SOURCE src/record_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS

@@ -250,6 +250,26 @@ TEST(LateFusion, DropsLowScoresAndOversizeBoxes) {
   EXPECT_EQ(r.detections[1].detection_index, 1U);  // score exactly at the threshold
 }
 
+TEST(LateFusion, OtherAgentsBoxesOfTheEgoItselfAreDropped) {
+  // An RSU 20 m ahead, facing the ego (-x): it sees the ego at its x = 20 (ego frame 0),
+  // 0.6 m off by pose noise, and a car 1.5 m behind the ego's tail, just outside the body
+  // grown by the 0.75 m margin (2.4 + 0.75 = 3.15 < 3.9).
+  const std::vector<SourceFrame> frames{
+      frame("rsu1", {20, 0, 0, 0, 0, kPi},
+            {detection(car_at(19.4, 0.3), 0.9F), detection(car_at(23.9, 0.0), 0.9F)})};
+  const FusionResult r = fuse(FusionConfig{}, kEgo, frames, kTickNs);
+  EXPECT_EQ(r.counts.ego_self, 1U);
+  ASSERT_EQ(r.detections.size(), 1U);
+  EXPECT_NEAR(r.detections[0].box_ego.x_m, -3.9, 1e-9);
+  FusionConfig keep_all;
+  keep_all.ego_footprint.margin_m = 0.0;
+  keep_all.ego_footprint.length_m = 0.1;
+  keep_all.ego_footprint.width_m = 0.1;
+  EXPECT_EQ(fuse(keep_all, kEgo, frames, kTickNs).detections.size(), 2U);
+  keep_all.ego_footprint.margin_m = -1.0;
+  EXPECT_NE(validate(keep_all)->find("ego_footprint.margin_m"), std::string::npos);
+}
+
 TEST(LateFusion, StaleFrameMovesByItsOwnVelocity) {
   // cav2 faces -x; its detection moves at +2 m/s along ITS x, i.e. -2 m/s in the world.
   msg::Detection d = detection(car_at(10, 0), 0.9F);
@@ -376,7 +396,7 @@ TEST(LateFusion, CountsAddUpOnARandomScene) {
   const FusionCounts& c = r.counts;
   EXPECT_EQ(c.agents_used + c.agents_out_of_range, 5U);
   EXPECT_EQ(c.in, 80U * c.agents_used);
-  EXPECT_EQ(c.in, c.below_score + c.oversize + c.out_of_range + c.suppressed + c.kept);
+  EXPECT_EQ(c.in, c.below_score + c.oversize + c.out_of_range + c.ego_self + c.suppressed + c.kept);
   EXPECT_EQ(c.kept, r.detections.size());
   for (std::size_t i = 1; i < r.detections.size(); ++i) {
     EXPECT_GE(r.detections[i - 1].score, r.detections[i].score);

@@ -68,7 +68,9 @@ TEST(RiskFieldTest, SeverityIsEquationFive) {
 }
 
 TEST(RiskFieldTest, PaperExposureRotatesEachPositionByItsHeading) {
-  const RiskField field{RiskFieldConfig{}};
+  RiskFieldConfig paper;
+  paper.exposure = ExposureForm::kPaper;
+  const RiskField field{paper};
   // Eq. 8-9: [s*; l*] = [cos sin; -sin cos] [s; l].
   const EgoState ego{3.0, 4.0, 0.3, 5.0};
   const ParticipantState p{10.0, -2.0, 1.1, 7.0, 1500.0};

@@ -25,8 +25,13 @@ constexpr Mover kMovers[] = {
 };
 
 msg::Box3 box_at(const Mover& m, double t) {
-  return {m.x0 + std::cos(m.yaw) * m.speed * t, m.y0 + std::sin(m.yaw) * m.speed * t, m.height / 2,
-          m.length, m.width, m.height, m.yaw};
+  return {m.x0 + std::cos(m.yaw) * m.speed * t,
+          m.y0 + std::sin(m.yaw) * m.speed * t,
+          m.height / 2,
+          m.length,
+          m.width,
+          m.height,
+          m.yaw};
 }
 
 // World -> frame of `pose` (planar).
@@ -52,18 +57,23 @@ DemoScene make_demo_scene(double t_s) {
   std::uint32_t id = 1;
   for (const auto& m : kMovers) {
     const auto b = box_at(m, t_s);
-    s.ground_truth.objects.push_back({id++, m.agent_id, m.cls, b, std::cos(m.yaw) * m.speed,
-                                      std::sin(m.yaw) * m.speed});
+    s.ground_truth.objects.push_back(
+        {id++, m.agent_id, m.cls, b, std::cos(m.yaw) * m.speed, std::sin(m.yaw) * m.speed});
   }
 
   const auto agent = [&](const char* name, msg::AgentKind kind, msg::Pose3 pose) {
-    msg::AgentInfo a{name, kind, stamp, pose, {0, 0, kind == msg::AgentKind::kCav ? 1.9 : 0.0, 0, 0, 0},
+    msg::AgentInfo a{name,
+                     kind,
+                     stamp,
+                     pose,
+                     {0, 0, kind == msg::AgentKind::kCav ? 1.9 : 0.0, 0, 0, 0},
                      kind == msg::AgentKind::kCav ? 120.0 : 100.0};
     s.agents.push_back(a);
   };
   for (const auto& o : s.ground_truth.objects) {
     if (!o.agent_id.empty()) {
-      agent(o.agent_id.c_str(), msg::AgentKind::kCav, {o.box.x_m, o.box.y_m, 0, 0, 0, o.box.yaw_rad});
+      agent(o.agent_id.c_str(), msg::AgentKind::kCav,
+            {o.box.x_m, o.box.y_m, 0, 0, 0, o.box.yaw_rad});
     }
   }
   agent("rsu1", msg::AgentKind::kRsu, {12, 12, 5.0, 0, 0, -3 * kPi / 4});
@@ -85,7 +95,7 @@ DemoScene make_demo_scene(double t_s) {
 
   const msg::Pose3 ego = s.agents.front().shared_pose;
   s.fused = {"cav1", stamp, stamp, ego, "gt", 1, {}};
-  s.predictions = {"cav1", stamp, stamp, false, "demo_constant_velocity", {}};
+  s.predictions = {"cav1", stamp, stamp, ego, false, "demo_constant_velocity", {}};
   for (const auto& o : s.ground_truth.objects) {
     if (o.agent_id == "cav1") continue;
     const auto local = to_frame(o.box, ego);
@@ -115,7 +125,8 @@ DemoScene make_demo_scene(double t_s) {
 
   // Risk map on the paper's ego grid: x in [-70.4, 70.4], y in [-40, 40], 0.5 m.
   auto& r = s.risk_map;
-  r = {"cav1", stamp, stamp, -70.4, -40.0, 0.5, 282, 160, {}, msg::CellEncoding::kFloat32, 1.0, {}, {}};
+  r = {"cav1", stamp, stamp, ego, -70.4, -40.0, 0.5, 282, 160, {}, msg::CellEncoding::kFloat32,
+       1.0,    {},    {}};
   for (int k = 0; k <= 6; ++k) r.step_times_s.push_back(0.5 * k);
   r.cells_f32.assign(r.declared_cells(), 0.0F);
   for (std::size_t k = 0; k < r.step_times_s.size(); ++k) {
@@ -143,7 +154,8 @@ DemoScene make_demo_scene(double t_s) {
     if (k < 30) s.plan.controls.push_back({0.0, 0.0});
   }
   s.plan.costs = {{"risk", 0.0}, {"tracking", 0.0}};
-  s.status = {"demo", stamp, msg::Health::kOk, "bus check", {{"scene", 0.0}}, {{"frames", s.clock.tick}}};
+  s.status = {
+      "demo", stamp, msg::Health::kOk, "bus check", {{"scene", 0.0}}, {{"frames", s.clock.tick}}};
   return s;
 }
 

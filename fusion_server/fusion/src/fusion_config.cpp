@@ -41,6 +41,19 @@ std::optional<std::string> check_oversize(const OversizeLimits& o) {
   return std::nullopt;
 }
 
+std::optional<std::string> check_ego_footprint(const EgoFootprint& e) {
+  if (!positive_finite(e.length_m)) {
+    return problem("ego_footprint.length_m", e.length_m, "finite and > 0");
+  }
+  if (!positive_finite(e.width_m)) {
+    return problem("ego_footprint.width_m", e.width_m, "finite and > 0");
+  }
+  if (!(std::isfinite(e.margin_m) && e.margin_m >= 0.0)) {
+    return problem("ego_footprint.margin_m", e.margin_m, "finite and >= 0");
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<std::string> validate(const FusionConfig& c) {
@@ -55,6 +68,7 @@ std::optional<std::string> validate(const FusionConfig& c) {
   }
   if (auto e = check_range(c.evaluation_range)) return e;
   if (auto e = check_oversize(c.oversize)) return e;
+  if (auto e = check_ego_footprint(c.ego_footprint)) return e;
   if (!in_range(c.max_propagation_s, 0.0, 10.0)) {
     return problem("max_propagation_s", c.max_propagation_s, "in [0, 10]");
   }

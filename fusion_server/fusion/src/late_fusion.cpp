@@ -85,6 +85,11 @@ void propagate(const FrameContext& ctx, FusedDetection& out, FusionCounts& count
   ++counts.propagated;
 }
 
+bool is_ego(const EgoFootprint& ego, const msg::Box3& box_ego) {
+  return std::abs(box_ego.x_m) <= 0.5 * ego.length_m + ego.margin_m &&
+         std::abs(box_ego.y_m) <= 0.5 * ego.width_m + ego.margin_m;
+}
+
 // Steps 2-6 for one frame; survivors are appended to `candidates`.
 void collect(const FusionConfig& config, const FrameContext& ctx,
              const geometry::Transform3& world_from_ego, const MotionLookup& motion,
@@ -113,6 +118,10 @@ void collect(const FusionConfig& config, const FrameContext& ctx,
     c.box_ego = geometry::box_to_child(c.box_world, world_from_ego);
     if (!inside(config.evaluation_range, c.box_ego)) {
       ++counts.out_of_range;
+      continue;
+    }
+    if (is_ego(config.ego_footprint, c.box_ego)) {
+      ++counts.ego_self;
       continue;
     }
     candidates.push_back(c);

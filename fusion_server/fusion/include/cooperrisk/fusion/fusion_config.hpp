@@ -49,6 +49,24 @@ struct OversizeLimits {
   }
 };
 
+/// The ego vehicle's own body in its frame (centred on the origin, x forward): other
+/// agents see the ego too, and their boxes of it are not objects around the ego (they
+/// would put the ego's own risk on top of it and count as false positives).
+struct EgoFootprint {
+  double length_m = 4.8;
+  double width_m = 1.85;
+  /// A detected box whose centre is within the body grown by this on every side is the
+  /// ego [m], >= 0 (pose noise and detection error move the others' boxes of it).
+  double margin_m = 0.75;
+
+  template <class V>
+  void visit_config(V& v) {
+    v("length_m", length_m, "ego body length [m]");
+    v("width_m", width_m, "ego body width [m]");
+    v("margin_m", margin_m, "box centres within the body grown by this are the ego [m]");
+  }
+};
+
 /// Settings of fuse().
 struct FusionConfig {
   /// Agents whose sensor is horizontally farther than this from the ego are not fused
@@ -61,6 +79,7 @@ struct FusionConfig {
   double nms_iou_threshold = 0.15;
   EvaluationRange evaluation_range;
   OversizeLimits oversize;
+  EgoFootprint ego_footprint;
   /// Latency compensation: move detections of frames captured before the fusion tick
   /// by their velocity times the age.
   bool propagate_stale = true;
@@ -77,6 +96,7 @@ struct FusionConfig {
       "NMS suppresses boxes overlapping a better one by more than this BEV IoU, (0, 1]");
     v("evaluation_range", evaluation_range, "ego-frame crop of box centres");
     v("oversize", oversize, "implausibly large boxes are dropped");
+    v("ego_footprint", ego_footprint, "boxes of the ego itself (seen by others) are dropped");
     v("propagate_stale", propagate_stale,
       "move detections of older frames to the fusion tick (latency compensation)");
     v("max_propagation_s", max_propagation_s, "cap on the age used for that move [s]");

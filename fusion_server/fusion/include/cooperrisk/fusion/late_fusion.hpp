@@ -12,6 +12,7 @@
 //   5. when the frame is older than the tick: centre += v * min(age, max_propagation_s)
 //      with v = the detection's own velocity, else the motion lookup's, else none;
 //   6. world -> ego (box_to_child); centre inside the evaluation range (out_of_range);
+//      centre outside the ego's own body grown by its margin, EgoFootprint (ego_self);
 //   7. NMS over all agents' survivors: descending score, ties by source order then
 //      detection order; IoU > nms_iou_threshold suppresses            (suppressed).
 // The cheap checks come before the transforms so that the motion lookup is only asked
@@ -81,6 +82,7 @@ struct FusionCounts {
   std::size_t below_score = 0;
   std::size_t oversize = 0;
   std::size_t out_of_range = 0;
+  std::size_t ego_self = 0;  ///< boxes of the ego itself (EgoFootprint)
   std::size_t suppressed = 0;
   std::size_t kept = 0;
   /// Frames fused / skipped because the agent was beyond communication_range_m.

@@ -101,7 +101,10 @@ struct RiskFieldConfig {
   /// Mass of the ego (m_A) [kg]: the ego is a CAV, a car.
   double ego_mass_kg = 1500.0;
   SeverityForm severity = SeverityForm::kPaper;
-  ExposureForm exposure = ExposureForm::kPaper;
+  /// Object frame by default: the paper's form misplaces the risk of every object that
+  /// does not head like the ego, and a planner steering by it drives into objects
+  /// (docs/decisions/0006-object-frame-exposure.md: CR 0.115 -> 0.28 with it).
+  ExposureForm exposure = ExposureForm::kObjectFrame;
   /// Method of the expectation for the query API and for the maps' near zone. Fast by
   /// default: the planner evaluates it thousands of times per cycle. Its error is below
   /// 1 % "away from the source": where the scaled offset |z| >= 6 sqrt(lambda_max(S_z) +
