@@ -5,3 +5,12 @@ target_include_directories(cooperrisk_perception_pipeline PUBLIC include)
 target_link_libraries(cooperrisk_perception_pipeline
   PUBLIC cooperrisk_agent_node cooperrisk_fusion_node cooperrisk_world cooperrisk_metrics
   PRIVATE cooperrisk_geometry cooperrisk_core cooperrisk_warnings)
+
+# The pipeline with the risk service and planners (risk-aware and risk-blind variants):
+# CR and closed-loop driving, for plan-eval and the demo.
+add_library(cooperrisk_planning_run STATIC src/planning_run.cpp)
+target_include_directories(cooperrisk_planning_run PUBLIC include)
+target_link_libraries(cooperrisk_planning_run
+  PUBLIC cooperrisk_perception_pipeline cooperrisk_planner_node cooperrisk_metrics
+  PRIVATE cooperrisk_risk_node cooperrisk_prediction_registry cooperrisk_planner_scenario
+          cooperrisk_core cooperrisk_warnings)

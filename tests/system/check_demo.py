@@ -43,4 +43,12 @@ with tempfile.TemporaryDirectory() as out:
     svg = pathlib.Path(perception["picture"]).read_text()
     if not svg.startswith("<svg") or "fused track" not in svg:
         sys.exit("perception.svg does not show the fused tracks")
+    # The planning stage: both planner variants plan every tick for both CAVs; the
+    # risk-aware MPC collides less often than the same MPC without the risk term.
+    planning = json.loads((pathlib.Path(out) / "planning.json").read_text())
+    if not planning.get("ok") or planning.get("ticks") != 200 or planning["plans_risk_aware"] != 400:
+        sys.exit(f"planning stage: {planning}")
+    if not planning["cr_risk_aware"] < planning["cr_risk_blind"]:
+        sys.exit(f"planning stage: risk-aware CR {planning['cr_risk_aware']} not below "
+                 f"risk-blind {planning['cr_risk_blind']}")
 print("demo: ok")

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   cooperrisk::tools::add_watch_command(app, exit_code);
   cooperrisk::tools::add_predict_eval_command(app, exit_code);
   cooperrisk::tools::add_render_command(app, exit_code);
+  cooperrisk::tools::add_plan_eval_command(app, exit_code);
   cooperrisk::tools::add_record_command(app, exit_code);
   cooperrisk::tools::add_replay_command(app, exit_code);
   try {

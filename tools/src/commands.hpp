@@ -17,6 +17,8 @@ void add_watch_command(CLI::App& app, int& exit_code);
 void add_config_command(CLI::App& app, int& exit_code);
 void add_predict_eval_command(CLI::App& app, int& exit_code);  ///< `cooperrisk predict-eval`
 void add_render_command(CLI::App& app, int& exit_code);  ///< `cooperrisk render`: risk-map PNGs
+/// `cooperrisk plan-eval`: risk-aware vs risk-blind MPC, CR and closed-loop driving.
+void add_plan_eval_command(CLI::App& app, int& exit_code);
 /// `cooperrisk record`: every topic into a SQLite recording (eval/recorder).
 void add_record_command(CLI::App& app, int& exit_code);
 /// `cooperrisk replay`: a recording published again with its original timing.

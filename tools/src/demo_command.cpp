@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "cooperrisk/bus/bus_factory.hpp"
 #include "demo_perception.hpp"
+#include "demo_planning.hpp"
 #include "demo_scene.hpp"
 #include "demo_world.hpp"
 #include "echo.hpp"
@@ -296,6 +297,28 @@ int run_demo(const std::string& output_dir) {
   } else {
     std::cout << "perception: FAILED: " << perception.value("error", std::string("incomplete"))
               << "\n";
+    ok = false;
+  }
+
+  // Planning: the risk-aware MPC and its risk-blind baseline per CAV, open and closed loop.
+  constexpr double kPlanningSeconds = 20.0;
+  nlohmann::json planning;
+  try {
+    planning = run_demo_planning(kPlanningSeconds);
+  } catch (const std::exception& e) {
+    planning = {{"ok", false}, {"error", e.what()}};
+  }
+  std::ofstream(std::filesystem::path(output_dir) / "planning.json") << planning.dump(2) << "\n";
+  if (planning.value("ok", false)) {
+    std::cout << "planning: 2 CAVs x (risk-aware MPC + risk-blind baseline), " << planning["ticks"]
+              << " ticks; open-loop CR " << std::setprecision(3)
+              << planning["cr_risk_aware"].get<double>() << " risk-aware vs "
+              << planning["cr_risk_blind"].get<double>() << " risk-blind; solve "
+              << std::setprecision(2) << planning["solve_ms_mean"].get<double>()
+              << " ms mean; closed loop (CAVs drive the risk-aware plans): "
+              << planning["closed_loop_collisions"] << " collisions\n";
+  } else {
+    std::cout << "planning: FAILED: " << planning.value("error", std::string("incomplete")) << "\n";
     ok = false;
   }
   return ok ? 0 : 1;

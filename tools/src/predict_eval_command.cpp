@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "progress_bar.hpp"
 #include "cooperrisk/core/config.hpp"
 #include "cooperrisk/eval/prediction_metrics.hpp"
 #include "cooperrisk/eval/prediction_samples.hpp"
@@ -118,28 +119,6 @@ std::unique_ptr<prediction::Predictor> load_predictor(const PredictEvalOptions& 
     throw InputError(e.what());
   }
 }
-
-// A one-line progress bar on stderr, drawn only when stderr is a terminal.
-class ProgressBar {
- public:
-  explicit ProgressBar(std::size_t jobs) : jobs_(jobs), enabled_(::isatty(STDERR_FILENO) != 0) {}
-  void show(std::size_t job, const std::string& label, const char* phase, double fraction) {
-    if (!enabled_) return;
-    constexpr int kWidth = 30;
-    const int filled = static_cast<int>(std::lround(fraction * kWidth));
-    std::fprintf(stderr, "\r[%zu/%zu] %-28.28s %-9s [%s%s] %3d%%", job + 1, jobs_, label.c_str(),
-                 phase, std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                 std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(),
-                 static_cast<int>(std::lround(fraction * 100.0)));
-  }
-  void finish() {
-    if (enabled_) std::fprintf(stderr, "\r%*s\r", 90, "");
-  }
-
- private:
-  std::size_t jobs_;
-  bool enabled_;
-};
 
 struct RunTotals {
   eval::PredictionMetricsAccumulator metrics;

@@ -56,6 +56,7 @@ PipelineResult run_pipeline(const PipelineSettings& settings) {
   std::vector<std::unique_ptr<FusionNode>> fusion_nodes;
   sim::WorldNodeConfig world_config;
   world_config.lock_step_nodes = result.agent_ids;
+  world_config.closed_loop = settings.closed_loop;
   for (FusionNodeConfig f : settings.fusions) {
     f.wait_for = result.agent_ids;
     world_config.lock_step_nodes.push_back(f.node_name);

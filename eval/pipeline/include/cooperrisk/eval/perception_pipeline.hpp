@@ -43,6 +43,9 @@ struct PipelineSettings {
   agents::DetectorKind detector = agents::DetectorKind::kModel;
   agents::LinkConfig link;  // every agent's
   std::vector<FusionNodeConfig> fusions;
+  /// CAVs follow their v2x/plan (the world's closed loop); otherwise the traffic model
+  /// drives them.
+  bool closed_loop = false;
   /// Optional: builds more nodes on the run's bus once the fusion nodes exist; the run
   /// keeps them (AddedNodes::owner) while the bus and the world source live.
   std::function<AddedNodes(bus::Bus&, const sim::WorldSource&)> add_nodes;

@@ -59,8 +59,10 @@ struct MpcConfig {
   /// R = diag(r_accel, r_steer): control effort (not in the paper).
   double r_accel = 0.05;
   double r_steer = 1.0;
-  /// Weight of V^h in J; 0 = the risk-blind baseline.
-  double risk_weight = 1.0;
+  /// Weight of V^h in J; 0 = the risk-blind baseline. 30: with the default risk field
+  /// a car ahead outweighs the speed term well before contact (planner/README.md: open
+  /// loop CR of the shipped scenarios against 1, 5, 10, 20, 30, 100).
+  double risk_weight = 30.0;
   double max_accel_mps2 = 3.0;
   double max_steer_rad = 0.5;
   double max_speed_mps = 20.0;

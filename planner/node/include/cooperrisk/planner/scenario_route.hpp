@@ -11,7 +11,8 @@
 
 namespace cooperrisk::sim {
 class WorldSource;
-}
+struct ScenarioConfig;
+}  // namespace cooperrisk::sim
 
 namespace cooperrisk::planner {
 
@@ -21,6 +22,12 @@ struct ScenarioRoute {
   std::set<map::LaneId> preferred_lanes;
   [[nodiscard]] const map::LaneGraph* lanes() const;
 };
+
+/// The route lanes of CAV `ego_id` in a generated world (its from_arm -> to_arm after
+/// the approach lane); empty for other worlds or agents. Throws std::invalid_argument if
+/// the layout cannot be built.
+[[nodiscard]] std::set<map::LaneId> scenario_route_lanes(const sim::ScenarioConfig& scenario,
+                                                         const std::string& ego_id);
 
 /// Loads the scenario's world and the route of `ego_id`. Throws std::invalid_argument
 /// (or config::ConfigError) naming the file and what is wrong.

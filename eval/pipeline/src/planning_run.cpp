@@ -1,0 +1,120 @@
+#include "cooperrisk/eval/planning_run.hpp"
+
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+
+#include "cooperrisk/core/config.hpp"
+#include "cooperrisk/planner/scenario_route.hpp"
+#include "cooperrisk/prediction/registry.hpp"
+#include "cooperrisk/risk/risk_node.hpp"
+
+namespace cooperrisk::eval {
+namespace {
+
+struct Stage {
+  std::unique_ptr<risk::RiskNode> risk;
+  std::vector<std::unique_ptr<planner::PlannerNode>> planners;
+  std::vector<bus::Subscription<msg::Plan>> plan_subs;
+  bus::Subscription<msg::GroundTruth> truth_sub;
+};
+
+}  // namespace
+
+PlanningResult run_planning(const PlanningSettings& settings) {
+  if (settings.variants.empty()) throw std::invalid_argument("planning: no planner variants");
+  PipelineSettings pipeline = settings.pipeline;
+  pipeline.fusions = {FusionNodeConfig{}};  // V2X, the default topics the risk node reads
+  const sim::ScenarioConfig scenario =
+      pipeline.scenario_file.empty()
+          ? pipeline.scenario
+          : config::load_file<sim::ScenarioConfig>(pipeline.scenario_file);
+  pipeline.scenario = scenario;
+
+  PlanningResult result;
+  std::map<std::string, std::set<map::LaneId>> routes;  // per CAV: its scenario route
+  std::vector<std::string> cavs;
+  for (const sim::GeneratedAgentConfig& a : scenario.agents) {
+    if (a.kind != sim::AgentKind::kCav) continue;
+    cavs.push_back(a.id);
+    routes[a.id] = planner::scenario_route_lanes(scenario, a.id);
+  }
+  pipeline.add_nodes = [&](bus::Bus& bus, const sim::WorldSource& world) {
+    auto stage = std::make_shared<Stage>();
+    risk::RiskNodeConfig rc;
+    rc.wait_for = {"fusion"};
+    rc.predictor = settings.predictor;
+    rc.risk = settings.risk;
+    stage->risk = std::make_unique<risk::RiskNode>(
+        bus, rc, prediction::make_predictor_from_file(settings.predictor, "", "predictor"),
+        world.lane_graph());
+    AddedNodes added{{rc.node_name}, stage};
+    for (std::size_t v = 0; v < settings.variants.size(); ++v) {
+      const PlannerVariant& variant = settings.variants[v];
+      const std::string topic = v == 0 ? std::string("v2x/plan") : variant.name + "/plan";
+      for (const std::string& ego : cavs) {
+        planner::PlannerNodeConfig pc = settings.planner;
+        pc.ego_id = ego;
+        pc.node_name = "planner_" + variant.name + "_" + ego;
+        pc.plan_topic = topic;
+        pc.wait_for = {rc.node_name};
+        if (variant.risk_weight) pc.mpc.risk_weight = *variant.risk_weight;
+        pc.risk = settings.risk;
+        stage->planners.push_back(
+            std::make_unique<planner::PlannerNode>(bus, pc, world.lane_graph(), routes[ego]));
+        added.lock_step_names.push_back(pc.node_name);
+      }
+      stage->plan_subs.push_back(bus.subscribe<msg::Plan>(
+          topic, bus::QoS::reliable(100),
+          [&result, name = variant.name](const msg::Plan& p, const bus::SampleInfo&) {
+            result.variants[name].plans_by_ego[p.ego_id].push_back(p);
+          }));
+    }
+    stage->truth_sub = bus.subscribe<msg::GroundTruth>(
+        "v2x/ground_truth", bus::QoS::reliable(10),
+        [&result](const msg::GroundTruth& g, const bus::SampleInfo&) {
+          if (result.truth.empty() || g.frame > result.truth.back().frame)
+            result.truth.push_back(g);
+        });
+    return added;
+  };
+  result.pipeline = run_pipeline(pipeline);
+
+  // Score: CR per variant, and what every CAV drove.
+  const GroundTruthTimeline timeline(result.truth);
+  for (const PlannerVariant& variant : settings.variants) {
+    VariantResult& v = result.variants[variant.name];
+    CollisionRateAccumulator cr(settings.collision);
+    double solve_sum = 0.0;
+    for (const auto& [ego_id, plans] : v.plans_by_ego) {
+      for (const msg::Plan& plan : plans) {
+        ++v.plans;
+        if (plan.status == msg::PlanStatus::kFallback) ++v.fallbacks;
+        solve_sum += plan.solve_time_s;
+        v.solve_ms_max = std::max(v.solve_ms_max, 1e3 * plan.solve_time_s);
+        const auto frame =
+            std::find_if(result.truth.begin(), result.truth.end(),
+                         [&](const msg::GroundTruth& g) { return g.stamp_ns == plan.stamp_ns; });
+        if (frame == result.truth.end()) continue;
+        const auto ego = find_ego(*frame, ego_id);
+        if (!ego) continue;
+        const PlanCollision c = cr.add(plan, *ego, timeline);
+        if (c.collided) {
+          v.collisions.push_back({ego_id, plan.stamp_ns, c.first_collision_t_s.value_or(0.0),
+                                  c.object_id.value_or(0)});
+        }
+      }
+    }
+    v.cr = cr.result();
+    v.solve_ms_mean = v.plans > 0 ? 1e3 * solve_sum / static_cast<double>(v.plans) : 0.0;
+  }
+  for (const std::string& ego_id : cavs) {
+    if (result.truth.empty()) break;
+    const auto ego = find_ego(result.truth.front(), ego_id);
+    if (!ego) continue;
+    result.driven[ego_id] = closed_loop_metrics(result.truth, ego->object_id);
+  }
+  return result;
+}
+
+}  // namespace cooperrisk::eval
