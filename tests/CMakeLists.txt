@@ -74,6 +74,10 @@ add_test(NAME system_risk_lockstep
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_risk.py
          $<TARGET_FILE:cooperrisk-world> $<TARGET_FILE:cooperrisk-agent> $<TARGET_FILE:cooperrisk-fusion>
          $<TARGET_FILE:cooperrisk-risk> ${PROJECT_SOURCE_DIR}/deploy)
+add_test(NAME system_planner_closed_loop
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_planner.py
+         $<TARGET_FILE:cooperrisk-world> $<TARGET_FILE:cooperrisk-agent> $<TARGET_FILE:cooperrisk-fusion>
+         $<TARGET_FILE:cooperrisk-risk> $<TARGET_FILE:cooperrisk-planner> ${PROJECT_SOURCE_DIR}/deploy)
 add_test(NAME system_predict_eval
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_predict_eval.py
          $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy)
@@ -85,7 +89,8 @@ add_test(NAME system_record_replay
          $<TARGET_FILE:cooperrisk-world> $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy/scenarios)
 set_tests_properties(system_demo system_bench_bus_every_vendor_pair system_config_cli system_world_lockstep
                      system_agents_lockstep system_fusion_lockstep system_predict_eval
-                     system_risk_lockstep system_render system_record_replay
+                     system_risk_lockstep system_planner_closed_loop system_render
+                     system_record_replay
                      PROPERTIES LABELS system TIMEOUT 600)
 
 if(COOPERRISK_BUILD_BENCHMARKS)

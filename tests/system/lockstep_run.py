@@ -24,11 +24,13 @@ def start_agents(agent_exe, scenario, agents, domain, ticks, tmp: pathlib.Path, 
     return procs
 
 
-def run_world(world_exe, scenario, domain, duration_s, lock_step):
-    """The world on Cyclone, in lock-step with the named nodes; returns the CompletedProcess."""
+def run_world(world_exe, scenario, domain, duration_s, lock_step, extra=()):
+    """The world on Cyclone, in lock-step with the named nodes (plus `extra` flags, e.g.
+    --closed-loop); returns the CompletedProcess."""
     return subprocess.run([str(world_exe), "--scenario", str(scenario), "--bus", "cyclone", "--loopback",
                            "--domain", str(domain), "--duration", str(duration_s),
-                           "--lock-step", ",".join(lock_step), "--lock-step-timeout", "60"],
+                           "--lock-step", ",".join(lock_step), "--lock-step-timeout", "60",
+                           *[str(e) for e in extra]],
                           capture_output=True, text=True, timeout=180)
 
 
