@@ -186,6 +186,39 @@ TEST_F(PlannerNodeFixture, ARiskBlobOnTheRouteSlowsOrMovesThePlan) {
   EXPECT_FALSE(std::isnan(cost(risky, "route.straight")));
 }
 
+TEST_F(PlannerNodeFixture, AnalyticInputPlansOverTheFieldOfThePredictions) {
+  config.risk_input = RiskInput::kAnalytic;
+  make_node();
+  auto predictions_pub = bus.advertise<msg::PredictionSet>("v2x/predictions", bus::QoS::reliable());
+  // A car standing 20 m ahead in the ego's lane (ego frame = world frame here); the ego
+  // at 6 m/s can stop 6 m after it starts braking.
+  msg::PredictionSet set;
+  set.ego_id = "cav1";
+  set.stamp_ns = 0;
+  set.ego_pose = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  msg::ObjectPrediction car;
+  car.track_id = 5;
+  car.object_class = msg::ObjectClass::kCar;
+  msg::PredictedMode stay;
+  stay.weight = 1.0;
+  for (int k = 1; k <= 6; ++k) stay.steps.push_back({0.5 * k, 20.0, 0.0, 0.3, 0.3, 0.0, 0.0, 0.0});
+  car.modes.push_back(stay);
+  set.objects.push_back(car);
+  predictions_pub.publish(set);
+  truth_pub.publish(truth_at(0, 0.0, 6.0));
+  drain();
+  ASSERT_EQ(plans.size(), 1u);
+  const msg::Plan& p = plans.back();
+  EXPECT_EQ(p.status, msg::PlanStatus::kOk);
+  // The risk-blind plan would reach 10 m/s and x = 27 m: through the car. This one never
+  // overlaps it (boxes 4.8 x 1.85: centres closer than that in x and y).
+  for (const msg::PlanState& st : p.states) {
+    EXPECT_FALSE(std::abs(st.x_m - 20.0) < 4.8 && std::abs(st.y_m) < 1.85)
+        << "t " << st.t_s << ": (" << st.x_m << ", " << st.y_m << ")";
+  }
+  EXPECT_EQ(counter(statuses.back(), "inputs"), 1u);
+}
+
 TEST_F(PlannerNodeFixture, LockStepWaitsForTheRiskNodesReport) {
   config.wait_for = {"risk"};
   make_node();
