@@ -30,3 +30,6 @@ set_property(SOURCE src/record_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
 
 add_executable(cooperrisk cooperrisk/main.cpp)
 target_link_libraries(cooperrisk PRIVATE cooperrisk_tools cooperrisk_warnings)
+
+# cooperrisk-train: only when libtorch is found (tools/train/CMakeLists.txt).
+add_subdirectory(train)

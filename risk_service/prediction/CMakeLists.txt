@@ -23,7 +23,11 @@ target_link_libraries(cooperrisk_prediction PUBLIC cooperrisk_map cooperrisk_msg
 # feature code and the file format; libtorch is never linked here.
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(cooperrisk_prediction_learned STATIC
-  src/learned/safetensors.cpp)
+  src/learned/features.cpp
+  src/learned/lstm_predictor.cpp
+  src/learned/nn.cpp
+  src/learned/safetensors.cpp
+  src/learned/transformer_predictor.cpp)
 add_library(cooperrisk::prediction_learned ALIAS cooperrisk_prediction_learned)
 target_include_directories(cooperrisk_prediction_learned PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(cooperrisk_prediction_learned PUBLIC
@@ -38,7 +42,8 @@ target_link_libraries(cooperrisk_prediction_learned
 file(GLOB registrations CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/registry/*.cpp)
 add_library(cooperrisk_prediction_registry_objects STATIC src/registry.cpp ${registrations})
 target_link_libraries(cooperrisk_prediction_registry_objects
-                      PUBLIC cooperrisk_prediction cooperrisk_core PRIVATE cooperrisk_warnings)
+                      PUBLIC cooperrisk_prediction cooperrisk_prediction_learned cooperrisk_core
+                      PRIVATE cooperrisk_warnings)
 # Link this one, never the _objects archive directly (CMake rejects a library linked both
 # whole and normally).
 add_library(cooperrisk_prediction_registry INTERFACE)

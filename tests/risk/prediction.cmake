@@ -41,3 +41,24 @@ endif()
 cooperrisk_add_gtest(prediction_safetensors_test PREFIXED LABELS unit
                      SOURCES ${CMAKE_CURRENT_LIST_DIR}/prediction_safetensors_test.cpp
                      LIBRARIES cooperrisk_prediction_learned)
+cooperrisk_add_gtest(prediction_learned_test PREFIXED LABELS unit
+                     SOURCES ${CMAKE_CURRENT_LIST_DIR}/prediction_learned_test.cpp
+                     LIBRARIES cooperrisk_prediction_registry cooperrisk_core)
+# With libtorch (tools/train found it): Eigen == torch forward, and the smoke training
+# (label "train", seconds). libtorch's imported targets are per directory, so
+# they are looked up here again.
+if(TARGET cooperrisk_train)
+  find_package(Torch REQUIRED)
+  cooperrisk_add_gtest(prediction_learned_parity_test PREFIXED LABELS unit
+                       SOURCES ${CMAKE_CURRENT_LIST_DIR}/prediction_learned_parity_test.cpp
+                       LIBRARIES cooperrisk_train)
+  cooperrisk_add_gtest(prediction_train_smoke_test PREFIXED LABELS train
+                       SOURCES ${CMAKE_CURRENT_LIST_DIR}/prediction_train_smoke_test.cpp
+                       LIBRARIES cooperrisk_train cooperrisk_prediction_registry cooperrisk_core)
+  target_compile_definitions(prediction_train_smoke_test PRIVATE
+    COOPERRISK_MODEL_SUITE_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
+endif()
+# The shipped weights (deploy/models) through the registry.
+cooperrisk_add_gtest(prediction_learned_shipped_test PREFIXED LABELS unit
+                     SOURCES ${CMAKE_CURRENT_LIST_DIR}/prediction_learned_shipped_test.cpp
+                     LIBRARIES cooperrisk_prediction_registry cooperrisk_core)

@@ -10,7 +10,7 @@ namespace {
 config::Node yaml(const char* text) { return config::parse_string(text, "settings"); }
 
 TEST(PredictorRegistryTest, ListsTheBuiltInPredictorsSorted) {
-  EXPECT_EQ(predictor_names(), (std::vector<std::string>{"cv", "map"}));
+  EXPECT_EQ(predictor_names(), (std::vector<std::string>{"cv", "lstm", "map"}));
 }
 
 TEST(PredictorRegistryTest, CreatesByNameWithDefaultsOrSettings) {
@@ -20,10 +20,10 @@ TEST(PredictorRegistryTest, CreatesByNameWithDefaultsOrSettings) {
 
 TEST(PredictorRegistryTest, UnknownNameListsTheKnownOnes) {
   try {
-    (void)make_predictor("lstm", yaml(""));
+    (void)make_predictor("qcnet", yaml(""));
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "unknown predictor \"lstm\" (known: cv, map)");
+    EXPECT_STREQ(e.what(), "unknown predictor \"qcnet\" (known: cv, lstm, map)");
   }
 }
 

@@ -1,0 +1,89 @@
+// The CI smoke training (label "train", a few seconds on 2 cores): a few epochs on one
+// short world must lower the loss, and the exported weights must load through the
+// registry and predict finite forecasts for every object (export -> load -> infer).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "cooperrisk/core/config.hpp"
+#include "cooperrisk/prediction/registry.hpp"
+#include "trainer.hpp"
+#include "training_data.hpp"
+
+namespace cooperrisk::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TrainSmokeTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  static void SetUpTestSuite() {
+    const std::string dir = COOPERRISK_MODEL_SUITE_DIR;
+    train_ = new Dataset(build_dataset(suite_worlds(dir + "/smoke_train.yaml"), 12.0, {}));
+    val_ = new Dataset(build_dataset(suite_worlds(dir + "/smoke_val.yaml"), 8.0, {}));
+  }
+  static void TearDownTestSuite() {
+    delete train_;
+    delete val_;
+  }
+  static Dataset* train_;
+  static Dataset* val_;
+};
+
+Dataset* TrainSmokeTest::train_ = nullptr;
+Dataset* TrainSmokeTest::val_ = nullptr;
+
+TEST_P(TrainSmokeTest, LowersTheLossAndRoundTripsTheWeights) {
+  ASSERT_GT(train_->scenes(), 5);
+  ASSERT_GT(val_->objects(), 0);
+  TrainOptions o;
+  o.model = GetParam();
+  o.out = (fs::temp_directory_path() / ("cooperrisk_smoke_" + o.model + ".safetensors")).string();
+  o.epochs = o.model == "lstm" ? 6 : 4;
+  o.lr = 3e-3;
+  o.batch = o.model == "lstm" ? 32 : 4;
+  o.hidden = 32;
+  o.decay_every_epochs = 100;
+  o.progress = false;
+  const TrainReport r = train_model(o, *train_, *val_);
+  ASSERT_EQ(r.epochs.size(), static_cast<std::size_t>(o.epochs));
+  EXPECT_LT(r.epochs.back().train_loss, r.epochs.front().train_loss);
+  EXPECT_TRUE(std::isfinite(r.epochs.back().val_min_ade_m));
+
+  const auto p = prediction::make_predictor(
+      o.model, config::parse_string("weights_file: " + o.out, "settings"));
+  // Infer on synthetic objects of the data's kind: a straight driver and a pedestrian.
+  std::vector<msg::TrackedObject> objects(2);
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    auto& obj = objects[i];
+    obj.track_id = static_cast<std::uint32_t>(i + 1);
+    obj.object_class = i == 0 ? msg::ObjectClass::kCar : msg::ObjectClass::kPedestrian;
+    const double v = i == 0 ? 8.0 : 1.2;
+    obj.box = {
+        10.0 * static_cast<double>(i), 3.0, 0.0, i == 0 ? 4.5 : 0.6, i == 0 ? 1.9 : 0.6, 1.6, 0.0};
+    obj.vx_mps = v;
+    for (int k = 4; k >= 0; --k) {
+      obj.history.push_back({static_cast<std::int64_t>(1e9 * (5.0 - 0.5 * k)),
+                             obj.box.x_m - v * 0.5 * k, 3.0, 0.0, v, 0.0});
+    }
+  }
+  const auto result = p->predict({"cav1", 5'000'000'000, {}, objects, nullptr});
+  ASSERT_TRUE(result.error.empty()) << result.error;
+  ASSERT_EQ(result.set.objects.size(), objects.size());
+  for (const auto& obj : result.set.objects) {
+    double sum = 0.0;
+    for (const auto& m : obj.modes) {
+      sum += m.weight;
+      for (const auto& s : m.steps) ASSERT_TRUE(std::isfinite(s.x_m) && std::isfinite(s.y_m));
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-5);
+  }
+  fs::remove(o.out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, TrainSmokeTest, ::testing::Values("lstm"),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+
+}  // namespace
+}  // namespace cooperrisk::train

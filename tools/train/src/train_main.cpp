@@ -1,0 +1,127 @@
+// cooperrisk-train: trains a learned predictor on simulator samples and exports its
+// weights (docs/models.md). Built only when libtorch is found; the predictors run the
+// weights in Eigen, so no other binary links libtorch.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "trainer.hpp"
+#include "training_data.hpp"
+
+namespace {
+
+using cooperrisk::train::Dataset;
+
+struct DataOptions {
+  std::string train_suite;
+  std::string val_suite;
+  std::string cache_dir;
+  double duration_s = 0.0;
+};
+
+Dataset data_of(const std::string& suite, const std::string& cache, double duration,
+                const char* what) {
+  Dataset d;
+  if (!cache.empty() && cooperrisk::train::load_dataset(cache, d)) {
+    std::fprintf(stderr, "%s data: %s (cached, %zu worlds, %lld scenes, %lld objects)\n", what,
+                 cache.c_str(), d.worlds.size(), static_cast<long long>(d.scenes()),
+                 static_cast<long long>(d.objects()));
+    return d;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const auto worlds = cooperrisk::train::suite_worlds(suite);
+  d = cooperrisk::train::build_dataset(worlds, duration, [&](std::size_t done, std::size_t n) {
+    std::fprintf(stderr, "\r%s data: world %zu/%zu", what, done, n);
+  });
+  std::fprintf(stderr, "\r%s data: %zu worlds, %lld scenes, %lld objects (%.0f s)\n", what,
+               d.worlds.size(), static_cast<long long>(d.scenes()),
+               static_cast<long long>(d.objects()),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  if (!cache.empty()) cooperrisk::train::save_dataset(d, cache);
+  return d;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "cooperrisk-train: train a learned predictor (lstm, cooperrisk, cooperrisk_marginal)"};
+  cooperrisk::train::TrainOptions o;
+  DataOptions data;
+  std::string report_path;
+  app.add_option("--model", o.model, "lstm, cooperrisk or cooperrisk_marginal")
+      ->check(CLI::IsMember({"lstm", "cooperrisk", "cooperrisk_marginal"}));
+  app.add_option("--out", o.out, "weights file to write (safetensors)")->required();
+  app.add_option("--train-suite", data.train_suite, "scenario suite of the training worlds")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--val-suite", data.val_suite, "scenario suite of the validation worlds")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--duration", data.duration_s, "seconds of each world (default: scenario's)");
+  app.add_option("--cache-dir", data.cache_dir, "keep the samples here (train.st, val.st)");
+  app.add_option("--seed", o.seed, "seed of initialisation and shuffling");
+  app.add_option("--epochs", o.epochs, "epochs at most");
+  app.add_option("--max-minutes", o.max_minutes, "wall-time budget");
+  app.add_option("--lr", o.lr, "initial learning rate (paper: 1e-4)");
+  app.add_option("--weight-decay", o.weight_decay, "Adam weight decay (paper: 0.01)");
+  app.add_flag("--adamw", o.decoupled_weight_decay, "decoupled weight decay (AdamW)");
+  app.add_option("--lr-decay", o.lr_decay, "LambdaLR factor (paper: 0.5)");
+  app.add_option("--decay-every", o.decay_every_epochs, "epochs between lr decays");
+  app.add_option("--batch", o.batch, "objects (lstm) or scenes per step");
+  app.add_option("--hidden", o.hidden, "feature dimension D");
+  app.add_option("--heads", o.heads, "attention heads");
+  app.add_option("--modes", o.modes, "modes M");
+  app.add_option("--threads", o.threads, "intra-op threads");
+  app.add_option("--report", report_path, "write the training report (JSON) here");
+  bool quiet = false;
+  app.add_flag("--no-progress", quiet, "no progress bar");
+  CLI11_PARSE(app, argc, argv);
+  o.progress = !quiet;
+  try {
+    const auto train_worlds = cooperrisk::train::suite_worlds(data.train_suite);
+    const auto val_worlds = cooperrisk::train::suite_worlds(data.val_suite);
+    if (const auto e = cooperrisk::train::shared_world(train_worlds, val_worlds); !e.empty()) {
+      std::cerr << "cooperrisk-train: " << e << "\n";
+      return 2;
+    }
+    const auto cache = [&](const char* f) {
+      return data.cache_dir.empty() ? std::string() : data.cache_dir + "/" + f;
+    };
+    const Dataset train =
+        data_of(data.train_suite, cache("train.safetensors"), data.duration_s, "train");
+    const Dataset val = data_of(data.val_suite, cache("val.safetensors"), data.duration_s, "val");
+    const auto report = cooperrisk::train::train_model(o, train, val);
+    nlohmann::json j;
+    j["model"] = o.model;
+    j["out"] = o.out;
+    j["seed"] = o.seed;
+    j["parameters"] = report.parameters;
+    j["train_objects"] = train.objects();
+    j["val_objects"] = val.objects();
+    j["best_epoch"] = report.best_epoch;
+    j["wall_s"] = report.wall_s;
+    for (const auto& e : report.epochs) {
+      j["epochs"].push_back({{"epoch", e.epoch},
+                             {"lr", e.lr},
+                             {"loss", e.train_loss},
+                             {"val_min_ade", e.val_min_ade_m},
+                             {"val_min_fde", e.val_min_fde_m},
+                             {"wall_s", e.wall_s}});
+    }
+    std::cout << j.dump(2) << "\n";
+    if (!report_path.empty()) {
+      std::FILE* f = std::fopen(report_path.c_str(), "w");
+      if (f != nullptr) {
+        std::fputs((j.dump(2) + "\n").c_str(), f);
+        std::fclose(f);
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "cooperrisk-train: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
