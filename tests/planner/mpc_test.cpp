@@ -61,7 +61,8 @@ TEST(Mpc, GradientMatchesFiniteDifferences) {
   std::vector<Control> u(config.horizon_steps);
   for (Control& c : u) c = {accel(rng), steer(rng)};
   const PathState x0{20.0, 7.0, 0.4, 0.05};
-  const std::vector<Control> g = planner.gradient(x0, path, &blob, u);
+  const Control applied{0.5, 0.02};  // the rate term's U_{-1}
+  const std::vector<Control> g = planner.gradient(x0, path, &blob, u, applied);
   ASSERT_EQ(g.size(), u.size());
   const double h = 1e-6;
   double worst = 0.0;
@@ -72,8 +73,8 @@ TEST(Mpc, GradientMatchesFiniteDifferences) {
       double& m = channel == 0 ? minus[k].accel_mps2 : minus[k].steer_rad;
       p += h;
       m -= h;
-      const double fd = (planner.cost(x0, path, &blob, plus).total() -
-                         planner.cost(x0, path, &blob, minus).total()) /
+      const double fd = (planner.cost(x0, path, &blob, plus, nullptr, applied).total() -
+                         planner.cost(x0, path, &blob, minus, nullptr, applied).total()) /
                         (2 * h);
       const double analytic = channel == 0 ? g[k].accel_mps2 : g[k].steer_rad;
       const double error = std::abs(fd - analytic) / std::max(1.0, std::abs(fd));

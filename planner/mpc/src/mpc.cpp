@@ -87,7 +87,8 @@ PathState MpcPlanner::path_state(const ReferencePath& path, const EgoPose& pose)
 namespace {
 
 Rollout roll_out(const MpcConfig& c, const PathState& x0, const ReferencePath& path,
-                 const RiskSource* risk, const std::vector<Control>& controls) {
+                 const RiskSource* risk, const std::vector<Control>& controls,
+                 const std::optional<Control>& applied) {
   const std::size_t n = controls.size();
   Rollout r;
   r.states.resize(n + 1);
@@ -110,12 +111,19 @@ Rollout roll_out(const MpcConfig& c, const PathState& x0, const ReferencePath& p
         c.q_s * ds * ds + c.q_v * dv * dv + c.q_l * x.l_m * x.l_m + c.q_phi * x.phi_rad * x.phi_rad;
     r.cost.effort += c.r_accel * controls[k].accel_mps2 * controls[k].accel_mps2 +
                      c.r_steer * controls[k].steer_rad * controls[k].steer_rad;
+    const Control* before = k > 0 ? &controls[k - 1] : (applied ? &*applied : nullptr);
+    if (before != nullptr) {
+      const double da = controls[k].accel_mps2 - before->accel_mps2;
+      const double dd = controls[k].steer_rad - before->steer_rad;
+      r.cost.effort += c.r_accel_rate * da * da + c.r_steer_rate * dd * dd;
+    }
   }
   return r;
 }
 
 std::vector<Control> back_propagate(const MpcConfig& c, const PathState& x0, const Rollout& r,
-                                    const std::vector<Control>& controls) {
+                                    const std::vector<Control>& controls,
+                                    const std::optional<Control>& applied) {
   const std::size_t n = controls.size();
   std::vector<Control> grad(n);
   // Adjoint lambda_{k+1} = dJ/dX_{k+1} (including everything downstream).
@@ -151,6 +159,16 @@ std::vector<Control> back_propagate(const MpcConfig& c, const PathState& x0, con
     const Control& u = controls[k];
     grad[k].accel_mps2 = 2.0 * c.r_accel * u.accel_mps2 + c.dt_s * lv;
     grad[k].steer_rad = 2.0 * c.r_steer * u.steer_rad + c.dt_s * xk.v_mps / c.wheelbase_m * lp;
+    // The rate term: U_k - U_{k-1} (if there is a U_{k-1}) and U_{k+1} - U_k.
+    const Control* before = k > 0 ? &controls[k - 1] : (applied ? &*applied : nullptr);
+    if (before != nullptr) {
+      grad[k].accel_mps2 += 2.0 * c.r_accel_rate * (u.accel_mps2 - before->accel_mps2);
+      grad[k].steer_rad += 2.0 * c.r_steer_rate * (u.steer_rad - before->steer_rad);
+    }
+    if (k + 1 < n) {
+      grad[k].accel_mps2 -= 2.0 * c.r_accel_rate * (controls[k + 1].accel_mps2 - u.accel_mps2);
+      grad[k].steer_rad -= 2.0 * c.r_steer_rate * (controls[k + 1].steer_rad - u.steer_rad);
+    }
     // lambda_k = A_k^T lambda_{k+1} (the state cost at X_k is added next round).
     const PathPoint& pk = r.path_points[k];
     const double new_ls = ls - c.dt_s * xk.v_mps * pk.curvature_slope_1pm2 * lp;
@@ -167,22 +185,25 @@ std::vector<Control> back_propagate(const MpcConfig& c, const PathState& x0, con
 }  // namespace
 
 CostTerms MpcPlanner::cost(const PathState& x0, const ReferencePath& path, const RiskSource* risk,
-                           const std::vector<Control>& controls,
-                           std::vector<PathState>* states) const {
-  Rollout r = roll_out(config_, x0, path, risk, controls);
+                           const std::vector<Control>& controls, std::vector<PathState>* states,
+                           std::optional<Control> applied) const {
+  Rollout r = roll_out(config_, x0, path, risk, controls, applied);
   if (states != nullptr) *states = std::move(r.states);
   return r.cost;
 }
 
 std::vector<Control> MpcPlanner::gradient(const PathState& x0, const ReferencePath& path,
                                           const RiskSource* risk,
-                                          const std::vector<Control>& controls) const {
-  return back_propagate(config_, x0, roll_out(config_, x0, path, risk, controls), controls);
+                                          const std::vector<Control>& controls,
+                                          std::optional<Control> applied) const {
+  return back_propagate(config_, x0, roll_out(config_, x0, path, risk, controls, applied), controls,
+                        applied);
 }
 
 MpcSolution MpcPlanner::solve(const PathState& x0, const ReferencePath& path,
                               const RiskSource* risk, const std::vector<Control>& warm_start,
-                              std::optional<std::size_t> iterations) const {
+                              std::optional<std::size_t> iterations,
+                              std::optional<Control> applied) const {
   const MpcConfig& c = config_;
   const std::size_t n = c.horizon_steps;
   const bool warm = !warm_start.empty();
@@ -201,7 +222,7 @@ MpcSolution MpcPlanner::solve(const PathState& x0, const ReferencePath& path,
     }
   };
   make_feasible(u);
-  Rollout current = roll_out(c, x0, path, risk, u);
+  Rollout current = roll_out(c, x0, path, risk, u, applied);
 
   // Diagonal of the tracking cost's Gauss-Newton Hessian per control (the step scale).
   auto scales = [&](const Rollout& r) {
@@ -209,7 +230,8 @@ MpcSolution MpcPlanner::solve(const PathState& x0, const ReferencePath& path,
     const double dt2 = c.dt_s * c.dt_s;
     for (std::size_t k = 0; k < n; ++k) {
       const double vk = std::max(r.states[k].v_mps, 0.0);
-      double ha = c.r_accel, hd = c.r_steer;
+      // The rate term couples neighbours; its diagonal is 2 r_rate (1 at the ends).
+      double ha = c.r_accel + 2.0 * c.r_accel_rate, hd = c.r_steer + 2.0 * c.r_steer_rate;
       for (std::size_t j = k + 1; j <= n; ++j) {
         const double lag = static_cast<double>(j - k - 1);
         ha += c.q_v * dt2 + c.q_s * (lag * dt2) * (lag * dt2);
@@ -226,7 +248,7 @@ MpcSolution MpcPlanner::solve(const PathState& x0, const ReferencePath& path,
   double alpha = 1.0;
   std::vector<Control> trial(n);
   for (std::size_t it = 0; it < budget; ++it) {
-    const std::vector<Control> g = back_propagate(c, x0, current, u);
+    const std::vector<Control> g = back_propagate(c, x0, current, u, applied);
     const std::vector<Control> d = scales(current);
     ++solution.iterations;
     bool decreased = false;
@@ -236,7 +258,7 @@ MpcSolution MpcPlanner::solve(const PathState& x0, const ReferencePath& path,
                     u[k].steer_rad - alpha * g[k].steer_rad / d[k].steer_rad};
       }
       make_feasible(trial);
-      Rollout candidate = roll_out(c, x0, path, risk, trial);
+      Rollout candidate = roll_out(c, x0, path, risk, trial, applied);
       if (candidate.cost.total() < current.cost.total()) {
         u.swap(trial);
         current = std::move(candidate);

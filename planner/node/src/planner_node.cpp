@@ -192,7 +192,8 @@ std::optional<msg::Plan> PlannerNode::plan_tick(const msg::GroundTruth& truth) {
           previous == warm_.end()
               ? std::vector<Control>{}
               : shift_controls(previous->second, since_s, mc.dt_s, mc.horizon_steps);
-      MpcSolution s = mpc_.solve(MpcPlanner::path_state(r.path, ego), r.path, &risk, start);
+      MpcSolution s = mpc_.solve(MpcPlanner::path_state(r.path, ego), r.path, &risk, start,
+                                 std::nullopt, applied_);
       counters_.iterations += s.iterations;
       plan.costs.push_back({"route." + r.name, s.cost.total()});
       warm[r.name] = s.controls;
@@ -210,6 +211,8 @@ std::optional<msg::Plan> PlannerNode::plan_tick(const msg::GroundTruth& truth) {
                            w.x_m, w.y_m, w.yaw_rad});
   }
   for (const Control& u : solution.controls) plan.controls.push_back({u.accel_mps2, u.steer_rad});
+  applied_ =
+      solution.controls.empty() ? std::nullopt : std::optional<Control>(solution.controls[0]);
   plan.costs.insert(plan.costs.begin(), {{"risk", solution.cost.risk},
                                          {"tracking", solution.cost.tracking},
                                          {"effort", solution.cost.effort},

@@ -10,7 +10,9 @@
 // Cost over k = 1..N (Eq. 16-17, plus a small control-effort term that the paper leaves
 // out; set its weights to 0 for the paper's cost):
 //   J = sum_k  w_risk V^h(X_k, t_k) + (X_k - X_k^d)^T Q (X_k - X_k^d) + U_{k-1}^T R U_{k-1}
-//   X_k^d = [s_0 + v* t_k, v*, 0, 0]
+//         + (U_{k-1} - U_{k-2})^T R_rate (U_{k-1} - U_{k-2})
+//   X_k^d = [s_0 + v* t_k, v*, 0, 0]; U_{-1} = the control being applied now, if given
+//   (comfort: the rate term penalises jerk and steering rate, also across plans).
 // V^h is read at the world pose of X_k from a RiskSource (a received map or the analytic
 // field). Solved by gradient descent through the dynamics (Eq. 18-20): the gradient of J
 // with respect to every control by back-propagation over the horizon (exact for the
@@ -59,6 +61,10 @@ struct MpcConfig {
   /// R = diag(r_accel, r_steer): control effort (not in the paper).
   double r_accel = 0.05;
   double r_steer = 1.0;
+  /// R_rate = diag(r_accel_rate, r_steer_rate): control changes per step (comfort; not in
+  /// the paper).
+  double r_accel_rate = 1.0;
+  double r_steer_rate = 10.0;
   /// Weight of V^h in J; 0 = the risk-blind baseline. 30: with the default risk field
   /// a car ahead outweighs the speed term well before contact (planner/README.md: open
   /// loop CR of the shipped scenarios against 1, 5, 10, 20, 30, 100).
@@ -84,6 +90,8 @@ struct MpcConfig {
     v("q_phi", q_phi, "weight of phi^2");
     v("r_accel", r_accel, "weight of a^2 (effort; 0 = paper)");
     v("r_steer", r_steer, "weight of delta^2 (effort; 0 = paper)");
+    v("r_accel_rate", r_accel_rate, "weight of (a_k - a_k-1)^2 (comfort; 0 = paper)");
+    v("r_steer_rate", r_steer_rate, "weight of (delta_k - delta_k-1)^2 (comfort; 0 = paper)");
     v("risk_weight", risk_weight, "weight of the risk V^h; 0 = risk-blind baseline");
     v("max_accel_mps2", max_accel_mps2, "|a| limit [m/s^2]");
     v("max_steer_rad", max_steer_rad, "|delta| limit [rad]");
@@ -101,7 +109,7 @@ struct MpcConfig {
 struct CostTerms {
   double risk = 0.0;      ///< w_risk * sum V^h
   double tracking = 0.0;  ///< sum (X - X^d)^T Q (X - X^d)
-  double effort = 0.0;    ///< sum U^T R U
+  double effort = 0.0;    ///< sum U^T R U + the rate term
   [[nodiscard]] double total() const { return risk + tracking + effort; }
 };
 
@@ -123,18 +131,22 @@ class MpcPlanner {
   /// Plans from `x0` along `path`. `risk` may be null (no risk term). `warm_start` (N
   /// controls, or empty for a cold start) seeds the controls; the budget is
   /// warm_iterations or cold_iterations accordingly unless `iterations` is given.
+  /// `applied`: the control the vehicle applies now (U_{-1} of the rate term), if known.
   [[nodiscard]] MpcSolution solve(const PathState& x0, const ReferencePath& path,
                                   const RiskSource* risk, const std::vector<Control>& warm_start,
-                                  std::optional<std::size_t> iterations = std::nullopt) const;
+                                  std::optional<std::size_t> iterations = std::nullopt,
+                                  std::optional<Control> applied = std::nullopt) const;
 
   /// J of `controls` as given (no projection), by term, and the states they give.
   [[nodiscard]] CostTerms cost(const PathState& x0, const ReferencePath& path,
                                const RiskSource* risk, const std::vector<Control>& controls,
-                               std::vector<PathState>* states = nullptr) const;
+                               std::vector<PathState>* states = nullptr,
+                               std::optional<Control> applied = std::nullopt) const;
   /// dJ/dU of `controls` as given (no projection), by back-propagation; N entries.
   [[nodiscard]] std::vector<Control> gradient(const PathState& x0, const ReferencePath& path,
                                               const RiskSource* risk,
-                                              const std::vector<Control>& controls) const;
+                                              const std::vector<Control>& controls,
+                                              std::optional<Control> applied = std::nullopt) const;
 
   /// The world pose (and speed) of a path-frame state.
   [[nodiscard]] static EgoPose world_pose(const ReferencePath& path, const PathState& x);

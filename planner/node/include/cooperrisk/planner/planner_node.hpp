@@ -169,6 +169,7 @@ class PlannerNode {
   std::unique_ptr<Input> input_;                      // the newest risk input of the ego
   std::map<std::string, std::vector<Control>> warm_;  // route name -> last controls
   std::int64_t warm_stamp_ns_ = 0;
+  std::optional<Control> applied_;  // the first control of the last plan published
   std::map<std::string, std::uint64_t, std::less<>> awaited_;  // node -> newest tick
   std::optional<Pending> pending_;
   std::optional<std::uint64_t> last_tick_;
