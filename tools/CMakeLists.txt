@@ -2,7 +2,7 @@
 # (so tests can use them), a thin main.
 add_library(cooperrisk_tools STATIC
   src/bench_command.cpp src/bus_bench.cpp src/config_command.cpp src/demo_command.cpp
-  src/demo_perception.cpp src/demo_planning.cpp src/demo_scene.cpp
+  src/demo_perception.cpp src/demo_planning.cpp src/demo_report.cpp src/demo_scene.cpp
   src/plan_eval_command.cpp src/predict_eval_command.cpp
   src/render_command.cpp
   src/record_command.cpp src/replay_command.cpp

@@ -7,8 +7,9 @@ target_link_libraries(cooperrisk_perception_pipeline
   PRIVATE cooperrisk_geometry cooperrisk_core cooperrisk_warnings)
 
 # The pipeline with the risk service and planners (risk-aware and risk-blind variants):
-# CR and closed-loop driving, for plan-eval and the demo.
-add_library(cooperrisk_planning_run STATIC src/planning_run.cpp)
+# CR and closed-loop driving, for plan-eval and the demo; the prediction metrics of its
+# fused view (fused_prediction_scores.hpp).
+add_library(cooperrisk_planning_run STATIC src/planning_run.cpp src/fused_prediction_scores.cpp)
 target_include_directories(cooperrisk_planning_run PUBLIC include)
 target_link_libraries(cooperrisk_planning_run
   PUBLIC cooperrisk_perception_pipeline cooperrisk_planner_node cooperrisk_metrics

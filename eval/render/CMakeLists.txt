@@ -1,10 +1,12 @@
 # Figures (cooperrisk_render): an RGB raster with drawing primitives, a 5 x 7 bitmap font,
 # the heatmap colour ramp, a PNG encoder (zlib deflate, or stored blocks) and the risk-map
-# figure of the paper's Figure 3. Pure library: no bus, no YAML, no logging.
+# figure of the paper's Figure 3 and the demo's three-panel figure (perception, risk,
+# planning). Pure library: no bus, no YAML, no logging.
 find_package(ZLIB REQUIRED)
 add_library(cooperrisk_render STATIC
   src/bitmap_font.cpp
   src/colormap.cpp
+  src/figure3_panel.cpp
   src/figure_panel.cpp
   src/png.cpp
   src/raster.cpp

@@ -11,7 +11,10 @@ target_compile_definitions(eval_prediction_samples_test PRIVATE
 find_package(ZLIB REQUIRED)  # the PNG test inflates with zlib
 cooperrisk_add_gtest(eval_render_test
                      SOURCES render_raster_test.cpp render_png_test.cpp render_figure_test.cpp
+                             render_figure3_test.cpp
                      LIBRARIES cooperrisk_render ZLIB::ZLIB LABELS unit PREFIXED)
 find_package(SQLite3 REQUIRED)  # the recorder test queries recordings with plain SQL
 cooperrisk_add_gtest(eval_recorder_test SOURCES recorder_test.cpp
                      LIBRARIES cooperrisk_recorder cooperrisk_bus SQLite::SQLite3 LABELS unit)
+cooperrisk_add_gtest(eval_fused_prediction_scores_test SOURCES fused_prediction_scores_test.cpp
+                     LIBRARIES cooperrisk_planning_run LABELS unit)

@@ -1,7 +1,9 @@
-// `cooperrisk demo`: until the pipeline stages land, the main job checks the
-// middleware end to end: one message of every type (a small intersection scene)
-// sent to an echo process of the other (or same) vendor and back, compared field
-// for field, for every bus pair.
+// `cooperrisk demo`: the main job. First the middleware end to end: one message of
+// every type (a small intersection scene) sent to an echo process of the other (or same)
+// vendor and back, compared field for field, for every bus pair; then the pipeline's
+// stages on the embedded default scenario (world, perception, planning) and their
+// outputs: metrics.json, a Table-1-style summary, figures and report.md
+// (demo_report.hpp).
 
 #include <unistd.h>
 
@@ -12,12 +14,14 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
 #include "cooperrisk/bus/bus_factory.hpp"
 #include "demo_perception.hpp"
 #include "demo_planning.hpp"
+#include "demo_report.hpp"
 #include "demo_scene.hpp"
 #include "demo_world.hpp"
 #include "echo.hpp"
@@ -300,11 +304,15 @@ int run_demo(const std::string& output_dir) {
     ok = false;
   }
 
-  // Planning: the risk-aware MPC and its risk-blind baseline per CAV, open and closed loop.
+  // Planning: the risk-aware MPC and its risk-blind baseline per CAV, open loop with V2X
+  // and with single-agent perception, and closed loop (V2X).
   constexpr double kPlanningSeconds = 20.0;
+  constexpr double kFigureSeconds = 8.0;
   nlohmann::json planning;
+  std::optional<DemoPlanning> runs;
   try {
-    planning = run_demo_planning(kPlanningSeconds);
+    runs = run_demo_planning(kPlanningSeconds, kFigureSeconds);
+    planning = runs->summary;
   } catch (const std::exception& e) {
     planning = {{"ok", false}, {"error", e.what()}};
   }
@@ -320,6 +328,26 @@ int run_demo(const std::string& output_dir) {
   } else {
     std::cout << "planning: FAILED: " << planning.value("error", std::string("incomplete")) << "\n";
     ok = false;
+  }
+
+  // The outputs over the runs: metrics.json, the summary table, figures, report.md.
+  if (runs) {
+    try {
+      const nlohmann::json metrics = demo_metrics(*runs);
+      std::ofstream(std::filesystem::path(output_dir) / "metrics.json") << metrics.dump(2) << "\n";
+      const std::vector<DemoFigure> figures = write_demo_figures(output_dir, *runs);
+      write_demo_report(output_dir, metrics, figures);
+      std::cout << "\nsummary (Table 1 style; " << std::setprecision(0) << kPlanningSeconds
+                << " s open loop per perception mode, predictor "
+                << metrics["config"]["predictor"].get<std::string>() << "):\n"
+                << summary_table(metrics, false) << "wrote "
+                << (std::filesystem::path(output_dir) / "metrics.json").string() << ", "
+                << (std::filesystem::path(output_dir) / "report.md").string() << " and "
+                << figures.size() << " figures\n";
+    } catch (const std::exception& e) {
+      std::cout << "report: FAILED: " << e.what() << "\n";
+      ok = false;
+    }
   }
   return ok ? 0 : 1;
 }

@@ -1,7 +1,8 @@
 #include "demo_planning.hpp"
 
+#include <future>
+
 #include "cooperrisk/core/config.hpp"
-#include "cooperrisk/eval/planning_run.hpp"
 #include "default_scenario.hpp"
 
 namespace cooperrisk::tools {
@@ -13,15 +14,30 @@ nlohmann::json number_or_null(const std::optional<double>& v) {
 
 }  // namespace
 
-nlohmann::json run_demo_planning(double sim_seconds) {
-  eval::PlanningSettings s;
+DemoPlanning run_demo_planning(double sim_seconds, double snapshot_time_s) {
+  DemoPlanning d;
+  eval::PlanningSettings& s = d.settings;
   s.pipeline.scenario = config::load_string<sim::ScenarioConfig>(kDefaultScenarioYaml,
                                                                  "embedded crossroad_signal.yaml");
   s.pipeline.duration_s = sim_seconds;
-  const eval::PlanningResult open = eval::run_planning(s);
-  s.pipeline.closed_loop = true;
-  const eval::PlanningResult closed = eval::run_planning(s);
+  s.snapshot_time_s = snapshot_time_s;
+  // The three runs are independent (each its own bus, world and nodes) and deterministic:
+  // run them side by side on the machine's cores.
+  const auto run = [](eval::PlanningSettings settings) { return eval::run_planning(settings); };
+  eval::PlanningSettings single = s;
+  single.perception = eval::PerceptionMode::kSingle;
+  eval::PlanningSettings closed_settings = s;
+  closed_settings.pipeline.closed_loop = true;
+  auto single_run = std::async(std::launch::async, run, single);
+  auto closed_run = std::async(std::launch::async, run, closed_settings);
+  d.open["v2x"] = eval::run_planning(s);
+  d.open["single"] = single_run.get();
+  d.closed = closed_run.get();
+  d.wall_s["v2x"] = d.open["v2x"].pipeline.wall_s;
+  d.wall_s["single"] = d.open["single"].pipeline.wall_s;
+  d.wall_s["closed"] = d.closed.pipeline.wall_s;
 
+  const eval::PlanningResult& open = d.open.at("v2x");
   const eval::VariantResult& aware = open.variants.at("risk_aware");
   const eval::VariantResult& blind = open.variants.at("risk_blind");
   nlohmann::json j = {{"scenario", s.pipeline.scenario.name},
@@ -33,9 +49,9 @@ nlohmann::json run_demo_planning(double sim_seconds) {
                       {"cr_risk_blind", number_or_null(blind.cr.rate)},
                       {"solve_ms_mean", aware.solve_ms_mean},
                       {"solve_ms_max", aware.solve_ms_max},
-                      {"wall_seconds", open.pipeline.wall_s + closed.pipeline.wall_s}};
+                      {"wall_seconds", d.wall_s["v2x"] + d.wall_s["closed"]}};
   std::size_t collisions = 0;
-  for (const auto& [ego, m] : closed.driven) {
+  for (const auto& [ego, m] : d.closed.driven) {
     collisions += m.events.size();
     j["closed_loop"][ego] = {{"collisions", m.events.size()},
                              {"mean_speed_mps", number_or_null(m.mean_speed_mps)},
@@ -44,7 +60,8 @@ nlohmann::json run_demo_planning(double sim_seconds) {
   j["closed_loop_collisions"] = collisions;
   j["ok"] = aware.plans == 2 * open.truth.size() && blind.plans == aware.plans &&
             aware.cr.rate.has_value() && blind.cr.rate.has_value();
-  return j;
+  d.summary = std::move(j);
+  return d;
 }
 
 }  // namespace cooperrisk::tools

@@ -17,6 +17,9 @@ struct Stage {
   std::vector<std::unique_ptr<planner::PlannerNode>> planners;
   std::vector<bus::Subscription<msg::Plan>> plan_subs;
   bus::Subscription<msg::GroundTruth> truth_sub;
+  bus::Subscription<msg::PredictionSet> predictions_sub;
+  bus::Subscription<msg::RiskMap> maps_sub;
+  bus::Subscription<msg::Status> status_sub;
 };
 
 }  // namespace
@@ -24,7 +27,9 @@ struct Stage {
 PlanningResult run_planning(const PlanningSettings& settings) {
   if (settings.variants.empty()) throw std::invalid_argument("planning: no planner variants");
   PipelineSettings pipeline = settings.pipeline;
-  pipeline.fusions = {FusionNodeConfig{}};  // V2X, the default topics the risk node reads
+  FusionNodeConfig fusion;  // the default topics the risk node reads
+  fusion.mode = settings.perception;
+  pipeline.fusions = {fusion};
   const sim::ScenarioConfig scenario =
       pipeline.scenario_file.empty()
           ? pipeline.scenario
@@ -70,6 +75,31 @@ PlanningResult run_planning(const PlanningSettings& settings) {
             result.variants[name].plans_by_ego[p.ego_id].push_back(p);
           }));
     }
+    stage->predictions_sub = bus.subscribe<msg::PredictionSet>(
+        rc.predictions_topic, bus::QoS::reliable(100),
+        [&result](const msg::PredictionSet& p, const bus::SampleInfo&) {
+          result.predictions_by_ego[p.ego_id].push_back(p);
+        });
+    const auto snapshot_ns =
+        static_cast<std::int64_t>(std::min(settings.snapshot_time_s, 1e9) * 1e9);
+    stage->maps_sub = bus.subscribe<msg::RiskMap>(
+        rc.risk_map_topic, bus::QoS::reliable(100),
+        [&result, snapshot_ns](const msg::RiskMap& m, const bus::SampleInfo&) {
+          if (m.stamp_ns > snapshot_ns) return;
+          const auto kept = result.snapshot_maps.find(m.ego_id);
+          if (kept == result.snapshot_maps.end() || kept->second.stamp_ns <= m.stamp_ns)
+            result.snapshot_maps[m.ego_id] = m;
+        });
+    stage->status_sub = bus.subscribe<msg::Status>(
+        "v2x/status", bus::QoS::reliable(100),
+        [&result](const msg::Status& st, const bus::SampleInfo&) {
+          for (const msg::StageLatency& l : st.latencies) {
+            StageLatencyStats& s = result.stage_latencies[l.stage];
+            ++s.samples;
+            s.mean_s += (l.latency_s - s.mean_s) / static_cast<double>(s.samples);
+            s.max_s = std::max(s.max_s, l.latency_s);
+          }
+        });
     stage->truth_sub = bus.subscribe<msg::GroundTruth>(
         "v2x/ground_truth", bus::QoS::reliable(10),
         [&result](const msg::GroundTruth& g, const bus::SampleInfo&) {

@@ -13,6 +13,10 @@
 //
 // Plans whose horizon reaches past the end of the run are checked over the part the run
 // covers (states outside the truth span are skipped, planning_metrics.hpp).
+//
+// Also kept, for the prediction metrics of the fused view and figures: every
+// PredictionSet the risk service published (per CAV, tick order) and, per CAV, one risk
+// map (the last one stamped at or before `snapshot_time_s`).
 
 #include <map>
 #include <optional>
@@ -32,9 +36,14 @@ struct PlannerVariant {
 };
 
 struct PlanningSettings {
-  /// Scenario, duration, detector, link; fusions are replaced by one V2X fusion node;
-  /// closed_loop as in PipelineSettings.
+  /// Scenario, duration, detector, link; fusions are replaced by one fusion node named
+  /// "fusion" on the default topics, of mode `perception`; closed_loop as in
+  /// PipelineSettings.
   PipelineSettings pipeline;
+  PerceptionMode perception = PerceptionMode::kV2x;
+  /// World time [s] of the risk map kept per CAV (PlanningResult::snapshot_maps): the
+  /// last map stamped at or before it (a large value keeps the last map of the run).
+  double snapshot_time_s = 1e9;
   /// Registry name of the risk service's predictor (prediction/registry.hpp).
   std::string predictor = "map";
   /// The risk service's field (its maps) and the planners' analytic field.
@@ -51,6 +60,13 @@ struct PlanningSettings {
     return c;
   }
   PlanCollisionConfig collision;
+};
+
+/// A stage latency as the nodes reported it on v2x/status.
+struct StageLatencyStats {
+  std::size_t samples = 0;
+  double mean_s = 0.0;
+  double max_s = 0.0;
 };
 
 /// One colliding plan: whose, when, how far ahead, with what.
@@ -78,6 +94,12 @@ struct PlanningResult {
   std::map<std::string, ClosedLoopMetrics> driven;
   /// Every tick's ground truth.
   std::vector<msg::GroundTruth> truth;
+  /// Per CAV: the risk service's predictions as published, in tick order.
+  std::map<std::string, std::vector<msg::PredictionSet>> predictions_by_ego;
+  /// Per CAV: its risk map at PlanningSettings::snapshot_time_s.
+  std::map<std::string, msg::RiskMap> snapshot_maps;
+  /// Per stage name (over every node reporting it, e.g. both CAVs' planners).
+  std::map<std::string, StageLatencyStats> stage_latencies;
   PipelineResult pipeline;
 };
 
