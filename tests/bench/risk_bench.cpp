@@ -1,60 +1,25 @@
-// Risk maps and the query API on a dense scene: 60 participants (cars, trucks, cyclists,
-// pedestrians) anywhere on the default 282 x 160 grid, 6 modes each fanning out over
-// 3 s, 7 map steps. Baseline in the same run: the straightforward map (every cell x
-// every mode through RiskField::expected_value, fast method, no truncation, one thread).
+// Risk maps and the query API on the dense scene (dense_scene.hpp): 60 participants
+// (cars, trucks, cyclists, pedestrians) anywhere on the default 282 x 160 grid, 6 modes
+// each fanning out over 3 s, 7 map steps. Baseline in the same run: the straightforward
+// map (every cell x every mode through RiskField::expected_value, fast method, no
+// truncation, one thread).
 // Run: build/risk/tests/risk/cooperrisk_risk_bench --benchmark_repetitions=5
 //        --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "cooperrisk/risk/risk_map_builder.hpp"
 #include "cooperrisk/risk/risk_query.hpp"
+#include "dense_scene.hpp"
 
 namespace cooperrisk::risk {
 namespace {
 
-constexpr int kParticipants = 60;
-constexpr int kModes = 6;
 const EgoState kEgo{0.0, 0.0, 0.0, 10.0};
-
-msg::PredictionSet dense_scene() {
-  std::mt19937_64 rng(2024);
-  std::uniform_real_distribution<double> x(-68.0, 68.0);
-  std::uniform_real_distribution<double> y(-38.0, 38.0);
-  std::uniform_real_distribution<double> heading(-3.14, 3.14);
-  std::uniform_real_distribution<double> speed(0.0, 14.0);
-  const msg::ObjectClass classes[] = {msg::ObjectClass::kCar, msg::ObjectClass::kCar,
-                                      msg::ObjectClass::kTruck, msg::ObjectClass::kCyclist,
-                                      msg::ObjectClass::kPedestrian};
-  msg::PredictionSet set;
-  set.ego_id = "cav1";
-  for (int i = 0; i < kParticipants; ++i) {
-    msg::ObjectPrediction object;
-    object.track_id = static_cast<std::uint32_t>(i);
-    object.object_class = classes[i % 5];
-    const double x0 = x(rng);
-    const double y0 = y(rng);
-    const double h0 = heading(rng);
-    const double v = speed(rng);
-    for (int j = 0; j < kModes; ++j) {
-      msg::PredictedMode mode;
-      mode.weight = 1.0 / kModes;
-      const double h = h0 + 0.12 * (j - 2.5);
-      for (int k = 1; k <= 6; ++k) {
-        const double t = 0.5 * k;
-        mode.steps.push_back({t, x0 + v * t * std::cos(h), y0 + v * t * std::sin(h), 0.3 + 0.35 * t,
-                              0.25 + 0.2 * t, 0.2, h, v});
-      }
-      object.modes.push_back(mode);
-    }
-    set.objects.push_back(object);
-  }
-  return set;
-}
+using bench::dense_scene;
 
 void BM_RiskMapTruncated(benchmark::State& state) {
   RiskMapConfig map;
