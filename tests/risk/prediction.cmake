@@ -62,3 +62,13 @@ endif()
 cooperrisk_add_gtest(prediction_learned_shipped_test PREFIXED LABELS unit
                      SOURCES ${CMAKE_CURRENT_LIST_DIR}/prediction_learned_shipped_test.cpp
                      LIBRARIES cooperrisk_prediction_registry cooperrisk_core)
+if(COOPERRISK_BUILD_BENCHMARKS)
+  # The learned predictors on 60 objects (shipped weights); smoke run in the suite.
+  add_executable(cooperrisk_learned_prediction_bench
+                 ${PROJECT_SOURCE_DIR}/tests/bench/learned_prediction_bench.cpp)
+  target_link_libraries(cooperrisk_learned_prediction_bench PRIVATE cooperrisk_prediction_learned
+                        benchmark::benchmark cooperrisk_warnings)
+  add_test(NAME bench_learned_prediction_smoke
+           COMMAND cooperrisk_learned_prediction_bench --benchmark_min_time=0.01)
+  set_tests_properties(bench_learned_prediction_smoke PROPERTIES LABELS unit)
+endif()

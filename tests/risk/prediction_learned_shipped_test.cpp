@@ -96,7 +96,25 @@ TEST_P(ShippedLearned, ACruisingCarStaysNearItsConstantVelocityPath) {
   EXPECT_LT(best, 3.0);  // cv's end point is 30 m ahead; a junction may slow it down
 }
 
-INSTANTIATE_TEST_SUITE_P(Registered, ShippedLearned, ::testing::Values("lstm"),
+// Multi-modal models must not collapse their modes (weight decay once zeroed the
+// intention embedding and left six copies of one trajectory): some object's mode end
+// points spread over more than a metre.
+TEST_P(ShippedLearned, MultiModalModelsKeepDistinctModes) {
+  const PredictionResult r = predict(GetParam(), scene());
+  double widest = 0.0;
+  for (const auto& o : r.set.objects) {
+    for (const auto& a : o.modes) {
+      for (const auto& b : o.modes) {
+        widest = std::max(widest, std::hypot(a.steps.back().x_m - b.steps.back().x_m,
+                                             a.steps.back().y_m - b.steps.back().y_m));
+      }
+    }
+  }
+  if (r.set.objects[0].modes.size() > 1) EXPECT_GT(widest, 1.0) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, ShippedLearned,
+                         ::testing::Values("lstm", "cooperrisk", "cooperrisk_marginal"),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 }  // namespace

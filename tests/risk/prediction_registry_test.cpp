@@ -10,7 +10,8 @@ namespace {
 config::Node yaml(const char* text) { return config::parse_string(text, "settings"); }
 
 TEST(PredictorRegistryTest, ListsTheBuiltInPredictorsSorted) {
-  EXPECT_EQ(predictor_names(), (std::vector<std::string>{"cv", "lstm", "map"}));
+  EXPECT_EQ(predictor_names(),
+            (std::vector<std::string>{"cooperrisk", "cooperrisk_marginal", "cv", "lstm", "map"}));
 }
 
 TEST(PredictorRegistryTest, CreatesByNameWithDefaultsOrSettings) {
@@ -23,7 +24,9 @@ TEST(PredictorRegistryTest, UnknownNameListsTheKnownOnes) {
     (void)make_predictor("qcnet", yaml(""));
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "unknown predictor \"qcnet\" (known: cv, lstm, map)");
+    EXPECT_STREQ(
+        e.what(),
+        "unknown predictor \"qcnet\" (known: cooperrisk, cooperrisk_marginal, cv, lstm, map)");
   }
 }
 

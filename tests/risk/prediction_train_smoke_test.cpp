@@ -82,7 +82,8 @@ TEST_P(TrainSmokeTest, LowersTheLossAndRoundTripsTheWeights) {
   fs::remove(o.out);
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, TrainSmokeTest, ::testing::Values("lstm"),
+INSTANTIATE_TEST_SUITE_P(Models, TrainSmokeTest,
+                         ::testing::Values("lstm", "cooperrisk", "cooperrisk_marginal"),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 }  // namespace
