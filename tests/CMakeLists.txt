@@ -93,6 +93,14 @@ set_tests_properties(system_demo system_bench_bus_every_vendor_pair system_confi
                      system_record_replay
                      PROPERTIES LABELS system TIMEOUT 600)
 
+# The role executables' process contract (options, ready line, signals, exit codes).
+add_test(NAME system_role_processes
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_roles.py
+         $<TARGET_FILE:cooperrisk-agent> $<TARGET_FILE:cooperrisk-fusion> $<TARGET_FILE:cooperrisk-risk>
+         $<TARGET_FILE:cooperrisk-planner> $<TARGET_FILE:cooperrisk-world> $<TARGET_FILE:cooperrisk-recorder>
+         ${PROJECT_SOURCE_DIR}/deploy)
+set_tests_properties(system_role_processes PROPERTIES LABELS system TIMEOUT 300)
+
 if(COOPERRISK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(cooperrisk_msg_bench bench/msg_bench.cpp)

@@ -5,5 +5,5 @@ target_link_libraries(cooperrisk_agent_node PUBLIC cooperrisk_perception cooperr
                       cooperrisk_lidar cooperrisk_world cooperrisk_bus PRIVATE cooperrisk_geometry cooperrisk_warnings)
 
 add_executable(cooperrisk-agent main.cpp)
-target_link_libraries(cooperrisk-agent PRIVATE cooperrisk_agent_node cooperrisk_bus_factory cooperrisk_core
+target_link_libraries(cooperrisk-agent PRIVATE cooperrisk_node_cli cooperrisk_agent_node cooperrisk_bus_factory cooperrisk_core
                       CLI11::CLI11 cooperrisk_warnings)

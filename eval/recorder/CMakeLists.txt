@@ -4,6 +4,7 @@
 # `cooperrisk record` and `cooperrisk replay`. Schema: README.md.
 find_package(SQLite3 REQUIRED)
 add_library(cooperrisk_recorder STATIC
+  src/record_session.cpp
   src/recorder.cpp
   src/recording_reader.cpp
   src/recording_writer.cpp
@@ -13,4 +14,10 @@ add_library(cooperrisk::recorder ALIAS cooperrisk_recorder)
 target_include_directories(cooperrisk_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(cooperrisk_recorder PUBLIC cxx_std_20)
 target_link_libraries(cooperrisk_recorder PUBLIC cooperrisk_msg cooperrisk_bus cooperrisk_core
-                      PRIVATE SQLite::SQLite3 cooperrisk_warnings)
+                      PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json cooperrisk_warnings)
+
+# The recorder role process (docs/deployment.md): a RecordSession from a config file.
+add_executable(cooperrisk-recorder main.cpp)
+target_link_libraries(cooperrisk-recorder PRIVATE cooperrisk_node_cli cooperrisk_recorder
+                      cooperrisk_bus_factory cooperrisk_core CLI11::CLI11 cooperrisk_warnings)
+target_compile_definitions(cooperrisk-recorder PRIVATE COOPERRISK_VERSION="${PROJECT_VERSION}")

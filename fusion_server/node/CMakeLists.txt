@@ -6,5 +6,5 @@ target_link_libraries(cooperrisk_fusion_node
   PRIVATE cooperrisk_geometry cooperrisk_world cooperrisk_warnings)
 
 add_executable(cooperrisk-fusion main.cpp)
-target_link_libraries(cooperrisk-fusion PRIVATE cooperrisk_fusion_node cooperrisk_bus_factory
+target_link_libraries(cooperrisk-fusion PRIVATE cooperrisk_node_cli cooperrisk_fusion_node cooperrisk_bus_factory
                       cooperrisk_core CLI11::CLI11 cooperrisk_warnings)

@@ -13,6 +13,6 @@ target_link_libraries(cooperrisk_planner_scenario PUBLIC cooperrisk_map
                       PRIVATE cooperrisk_world cooperrisk_core cooperrisk_warnings)
 
 add_executable(cooperrisk-planner main.cpp)
-target_link_libraries(cooperrisk-planner PRIVATE cooperrisk_planner_node cooperrisk_planner_scenario
+target_link_libraries(cooperrisk-planner PRIVATE cooperrisk_node_cli cooperrisk_planner_node cooperrisk_planner_scenario
                       cooperrisk_bus_factory cooperrisk_core CLI11::CLI11
                       nlohmann_json::nlohmann_json cooperrisk_warnings)

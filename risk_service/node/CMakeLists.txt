@@ -9,7 +9,7 @@ target_link_libraries(cooperrisk_risk_node
   PRIVATE cooperrisk_world cooperrisk_warnings)
 
 add_executable(cooperrisk-risk main.cpp)
-target_link_libraries(cooperrisk-risk PRIVATE cooperrisk_risk_node cooperrisk_prediction_registry
+target_link_libraries(cooperrisk-risk PRIVATE cooperrisk_node_cli cooperrisk_risk_node cooperrisk_prediction_registry
                       cooperrisk_world cooperrisk_bus_factory cooperrisk_core CLI11::CLI11
                       nlohmann_json::nlohmann_json
                       cooperrisk_warnings)

@@ -12,7 +12,7 @@ target_link_libraries(cooperrisk_world PUBLIC cooperrisk_scenario cooperrisk_wor
                       PRIVATE cooperrisk_random cooperrisk_warnings)
 
 add_executable(cooperrisk-world main.cpp)
-target_link_libraries(cooperrisk-world PRIVATE cooperrisk_world cooperrisk_bus_factory cooperrisk_core
+target_link_libraries(cooperrisk-world PRIVATE cooperrisk_node_cli cooperrisk_world cooperrisk_bus_factory cooperrisk_core
                       CLI11::CLI11 cooperrisk_warnings)
 
 include(replay.cmake)

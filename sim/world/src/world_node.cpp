@@ -164,14 +164,15 @@ RunResult run_world(bus::Bus& bus, WorldNode& node, WorldSource& source, double 
   const auto wall_start = std::chrono::steady_clock::now();
   const auto end = source.end_time_s();
   const double last = end ? std::min(duration_s, *end) : duration_s;
+  const auto stopping = [&] { return options.keep_running && !options.keep_running(); };
   while (node.next_tick_time_s() <= last + 1e-9) {
-    if (options.keep_running && !options.keep_running()) break;
+    if (stopping()) break;
     // Lock-step: wait (spinning) until every peer has reported the previous tick.
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration<double>(node.config().lock_step_timeout_s);
     auto resend = std::chrono::steady_clock::now() +
                   std::chrono::duration<double>(node.config().lock_step_resend_s);
-    while (!node.peers_caught_up()) {
+    while (!node.peers_caught_up() && !stopping()) {
       if (std::chrono::steady_clock::now() > resend) {
         node.republish_last_tick();
         resend += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -191,8 +192,9 @@ RunResult run_world(bus::Bus& bus, WorldNode& node, WorldSource& source, double 
           wall_start +
           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
               std::chrono::duration<double>(node.next_tick_time_s() / options.real_time_factor));
-      while (std::chrono::steady_clock::now() < due) bus.spin_once(1ms);
+      while (std::chrono::steady_clock::now() < due && !stopping()) bus.spin_once(1ms);
     }
+    if (stopping()) break;  // a signal while waiting: no further tick
     node.publish_next_tick();
     bus.spin_once(0ns);
   }

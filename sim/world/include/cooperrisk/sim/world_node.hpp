@@ -113,7 +113,8 @@ class WorldNode {
 struct RunOptions {
   /// Sim seconds per wall second; 0 = as fast as the peers allow.
   double real_time_factor = 0.0;
-  /// Called before every tick; return false to stop early.
+  /// Asked before every tick and while waiting for lock-step peers or the pacing;
+  /// return false to stop early (the run is then ok, ending at the last tick published).
   std::function<bool()> keep_running;
 };
 
