@@ -101,6 +101,16 @@ add_test(NAME system_role_processes
          ${PROJECT_SOURCE_DIR}/deploy)
 set_tests_properties(system_role_processes PROPERTIES LABELS system TIMEOUT 300)
 
+# The shipped DDS profiles (deploy/dds) load strictly and map as REFERENCE.md §8 requires.
+cooperrisk_add_gtest(deploy_dds_profiles_test PREFIXED SOURCES deploy/dds_profiles_test.cpp
+                     LIBRARIES cooperrisk_bus_cyclone cooperrisk_core LABELS unit)
+target_compile_definitions(deploy_dds_profiles_test PRIVATE
+                           COOPERRISK_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+add_test(NAME deploy_dds_profiles_exchange
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_dds_profiles.py
+         $<TARGET_FILE:cooperrisk-world> $<TARGET_FILE:cooperrisk-recorder> ${PROJECT_SOURCE_DIR}/deploy)
+set_tests_properties(deploy_dds_profiles_exchange PROPERTIES LABELS system TIMEOUT 300)
+
 if(COOPERRISK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(cooperrisk_msg_bench bench/msg_bench.cpp)
