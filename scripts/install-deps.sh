@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package the project needs to build, test and run.
 # Idempotent: when everything is present it only runs dpkg-query and exits.
+# --build-only: only what building the executables needs (the container image's build
+# stage, deploy/docker/Dockerfile, configured with tests and benchmarks off).
 set -euo pipefail
 
 packages=(
@@ -12,12 +14,19 @@ packages=(
   # algorithms, config, logging, storage
   libeigen3-dev libpcl-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libsqlite3-dev libpng-dev libtinyxml2-dev zlib1g-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
-  # training of the learned predictors (cooperrisk-train, tools/train; optional at build
-  # time: without it the trainer and the libtorch parity tests are skipped)
-  libtorch-dev
 )
+if [ "${1:-}" != "--build-only" ]; then
+  packages+=(
+    # tests and benchmarks
+    libgtest-dev libgmock-dev libbenchmark-dev
+    # deployment tests (tests/deploy): compose.yaml parsed with PyYAML and validated
+    # offline by docker-compose 1.29 (`config`; no Docker engine needed)
+    python3-yaml docker-compose
+    # training of the learned predictors (cooperrisk-train, tools/train; optional at build
+    # time: without it the trainer and the libtorch parity tests are skipped)
+    libtorch-dev
+  )
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -110,6 +110,18 @@ add_test(NAME deploy_dds_profiles_exchange
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_dds_profiles.py
          $<TARGET_FILE:cooperrisk-world> $<TARGET_FILE:cooperrisk-recorder> ${PROJECT_SOURCE_DIR}/deploy)
 set_tests_properties(deploy_dds_profiles_exchange PROPERTIES LABELS system TIMEOUT 300)
+add_test(NAME deploy_compose_and_dockerfile
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_compose.py
+         ${PROJECT_SOURCE_DIR}/deploy $<TARGET_FILE:cooperrisk-agent> $<TARGET_FILE:cooperrisk-fusion>
+         $<TARGET_FILE:cooperrisk-risk> $<TARGET_FILE:cooperrisk-planner> $<TARGET_FILE:cooperrisk-world>
+         $<TARGET_FILE:cooperrisk-recorder>)
+set_tests_properties(deploy_compose_and_dockerfile PROPERTIES LABELS system TIMEOUT 300)
+add_test(NAME deploy_default_deployment_one_host
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_default_deployment.py
+         ${PROJECT_SOURCE_DIR}/deploy $<TARGET_FILE:cooperrisk-agent> $<TARGET_FILE:cooperrisk-fusion>
+         $<TARGET_FILE:cooperrisk-risk> $<TARGET_FILE:cooperrisk-planner> $<TARGET_FILE:cooperrisk-world>
+         $<TARGET_FILE:cooperrisk-recorder>)
+set_tests_properties(deploy_default_deployment_one_host PROPERTIES LABELS system TIMEOUT 300)
 
 if(COOPERRISK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
