@@ -6,6 +6,7 @@ add_library(cooperrisk_tools STATIC
   src/plan_eval_command.cpp src/predict_eval_command.cpp
   src/render_command.cpp
   src/record_command.cpp src/replay_command.cpp
+  src/run_command.cpp src/eval_command.cpp src/sweep_command.cpp
   src/demo_world.cpp src/echo.cpp src/scene_svg.cpp src/subprocess.cpp src/watch_command.cpp)
 target_include_directories(cooperrisk_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -24,8 +25,8 @@ target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_render cooperrisk_risk
 # plan-eval: the pipeline with planners.
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_planning_run)
 # record and replay (SQLite recordings); the version goes into run_metadata.
-target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_recorder)
-set_property(SOURCE src/record_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_recorder cooperrisk_experiment)
+set_property(SOURCE src/record_command.cpp src/run_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              COOPERRISK_VERSION="${PROJECT_VERSION}")
 
 add_executable(cooperrisk cooperrisk/main.cpp)

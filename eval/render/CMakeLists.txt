@@ -8,6 +8,7 @@ add_library(cooperrisk_render STATIC
   src/colormap.cpp
   src/figure3_panel.cpp
   src/figure_panel.cpp
+  src/line_chart.cpp
   src/png.cpp
   src/raster.cpp
   src/risk_figure.cpp)

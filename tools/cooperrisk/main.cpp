@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   cooperrisk::tools::add_plan_eval_command(app, exit_code);
   cooperrisk::tools::add_record_command(app, exit_code);
   cooperrisk::tools::add_replay_command(app, exit_code);
+  cooperrisk::tools::add_run_command(app, exit_code);
+  cooperrisk::tools::add_eval_command(app, exit_code);
+  cooperrisk::tools::add_sweep_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -23,5 +23,11 @@ void add_plan_eval_command(CLI::App& app, int& exit_code);
 void add_record_command(CLI::App& app, int& exit_code);
 /// `cooperrisk replay`: a recording published again with its original timing.
 void add_replay_command(CLI::App& app, int& exit_code);
+/// `cooperrisk run CONFIG`: one experiment from a YAML run config.
+void add_run_command(CLI::App& app, int& exit_code);
+/// `cooperrisk eval RECORDING`: a run's metrics from its recording.
+void add_eval_command(CLI::App& app, int& exit_code);
+/// `cooperrisk sweep CONFIG`: Table 1 and the Figure-4 noise/delay study, in parallel.
+void add_sweep_command(CLI::App& app, int& exit_code);
 
 }  // namespace cooperrisk::tools

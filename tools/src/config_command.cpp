@@ -10,6 +10,8 @@
 #include "cooperrisk/bus/bus_factory.hpp"
 #include "cooperrisk/core/config.hpp"
 #include "cooperrisk/core/logging.hpp"
+#include "cooperrisk/eval/run_config.hpp"
+#include "cooperrisk/eval/sweep.hpp"
 
 namespace cooperrisk::tools {
 namespace {
@@ -32,6 +34,8 @@ const std::map<std::string, Section>& sections() {
       {"bus", section<bus::BusConfig>()},
       {"dds", section<bus::DdsConfig>()},
       {"logging", section<logging::LogOptions>()},
+      {"run", section<eval::RunConfig>()},
+      {"sweep", section<eval::SweepConfig>()},
   };
   return s;
 }

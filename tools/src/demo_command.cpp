@@ -19,6 +19,7 @@
 
 #include "commands.hpp"
 #include "cooperrisk/bus/bus_factory.hpp"
+#include "cooperrisk/eval/run_metrics.hpp"
 #include "demo_perception.hpp"
 #include "demo_planning.hpp"
 #include "demo_report.hpp"
@@ -335,12 +336,13 @@ int run_demo(const std::string& output_dir) {
     try {
       const nlohmann::json metrics = demo_metrics(*runs);
       std::ofstream(std::filesystem::path(output_dir) / "metrics.json") << metrics.dump(2) << "\n";
-      const std::vector<DemoFigure> figures = write_demo_figures(output_dir, *runs);
+      const std::vector<DemoFigure> figures =
+          write_figure3_panels(output_dir, runs->settings, runs->open.at("v2x"));
       write_demo_report(output_dir, metrics, figures);
       std::cout << "\nsummary (Table 1 style; " << std::setprecision(0) << kPlanningSeconds
                 << " s open loop per perception mode, predictor "
                 << metrics["config"]["predictor"].get<std::string>() << "):\n"
-                << summary_table(metrics, false) << "wrote "
+                << eval::summary_table(metrics, false) << "wrote "
                 << (std::filesystem::path(output_dir) / "metrics.json").string() << ", "
                 << (std::filesystem::path(output_dir) / "report.md").string() << " and "
                 << figures.size() << " figures\n";

@@ -20,13 +20,16 @@ struct DemoFigure {
 /// driving on the v2x row only; the other rows' closed-loop keys are null).
 [[nodiscard]] nlohmann::json demo_metrics(const DemoPlanning& planning);
 
-/// The Table-1-style summary as fixed-width text (markdown = false) or a markdown table.
-[[nodiscard]] std::string summary_table(const nlohmann::json& metrics, bool markdown);
+/// One figure per CAV of `run` at its snapshot time (PlanningResult::snapshot_maps),
+/// written into `output_dir` as figure3_<cav>.png; the plans drawn are those of the
+/// risk_aware and risk_blind variants the run has. Throws std::runtime_error when the
+/// scenario cannot be built or a PNG not written.
+[[nodiscard]] std::vector<DemoFigure> write_figure3_panels(const std::string& output_dir,
+                                                           const eval::PlanningSettings& settings,
+                                                           const eval::PlanningResult& run);
 
-/// One figure per CAV of the v2x run at the snapshot time, written into `output_dir`;
-/// throws std::runtime_error when the scenario cannot be built or a PNG not written.
-[[nodiscard]] std::vector<DemoFigure> write_demo_figures(const std::string& output_dir,
-                                                         const DemoPlanning& planning);
+/// The "Metrics and their conventions" section of a report (markdown).
+[[nodiscard]] std::string metric_conventions_markdown();
 
 /// report.md: the table, the figures, each metric's convention.
 void write_demo_report(const std::string& output_dir, const nlohmann::json& metrics,

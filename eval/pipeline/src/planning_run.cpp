@@ -20,12 +20,59 @@ struct Stage {
   bus::Subscription<msg::PredictionSet> predictions_sub;
   bus::Subscription<msg::RiskMap> maps_sub;
   bus::Subscription<msg::Status> status_sub;
+  std::shared_ptr<void> observer;
 };
 
 }  // namespace
 
+std::string variant_plan_topic(const std::vector<PlannerVariant>& variants, std::size_t index) {
+  return index == 0 ? std::string("v2x/plan") : variants.at(index).name + "/plan";
+}
+
+VariantResult score_plans(std::map<std::string, std::vector<msg::Plan>> plans_by_ego,
+                          const std::vector<msg::GroundTruth>& truth,
+                          const PlanCollisionConfig& collision) {
+  VariantResult v;
+  v.plans_by_ego = std::move(plans_by_ego);
+  const GroundTruthTimeline timeline(truth);
+  CollisionRateAccumulator cr(collision);
+  double solve_sum = 0.0;
+  for (const auto& [ego_id, plans] : v.plans_by_ego) {
+    for (const msg::Plan& plan : plans) {
+      ++v.plans;
+      if (plan.status == msg::PlanStatus::kFallback) ++v.fallbacks;
+      solve_sum += plan.solve_time_s;
+      v.solve_ms_max = std::max(v.solve_ms_max, 1e3 * plan.solve_time_s);
+      const auto frame = std::lower_bound(
+          truth.begin(), truth.end(), plan.stamp_ns,
+          [](const msg::GroundTruth& g, std::int64_t t) { return g.stamp_ns < t; });
+      if (frame == truth.end() || frame->stamp_ns != plan.stamp_ns) continue;
+      const auto ego = find_ego(*frame, ego_id);
+      if (!ego) continue;
+      const PlanCollision c = cr.add(plan, *ego, timeline);
+      if (c.collided) {
+        v.collisions.push_back(
+            {ego_id, plan.stamp_ns, c.first_collision_t_s.value_or(0.0), c.object_id.value_or(0)});
+      }
+    }
+  }
+  v.cr = cr.result();
+  v.solve_ms_mean = v.plans > 0 ? 1e3 * solve_sum / static_cast<double>(v.plans) : 0.0;
+  return v;
+}
+
+std::map<std::string, ClosedLoopMetrics> driven_metrics(const std::vector<msg::GroundTruth>& truth,
+                                                        const std::vector<std::string>& egos) {
+  std::map<std::string, ClosedLoopMetrics> driven;
+  if (truth.empty()) return driven;
+  for (const std::string& ego_id : egos) {
+    const auto ego = find_ego(truth.front(), ego_id);
+    if (ego) driven[ego_id] = closed_loop_metrics(truth, ego->object_id);
+  }
+  return driven;
+}
+
 PlanningResult run_planning(const PlanningSettings& settings) {
-  if (settings.variants.empty()) throw std::invalid_argument("planning: no planner variants");
   PipelineSettings pipeline = settings.pipeline;
   FusionNodeConfig fusion;  // the default topics the risk node reads
   fusion.mode = settings.perception;
@@ -56,7 +103,7 @@ PlanningResult run_planning(const PlanningSettings& settings) {
     AddedNodes added{{rc.node_name}, stage};
     for (std::size_t v = 0; v < settings.variants.size(); ++v) {
       const PlannerVariant& variant = settings.variants[v];
-      const std::string topic = v == 0 ? std::string("v2x/plan") : variant.name + "/plan";
+      const std::string topic = variant_plan_topic(settings.variants, v);
       for (const std::string& ego : cavs) {
         planner::PlannerNodeConfig pc = settings.planner;
         pc.ego_id = ego;
@@ -106,44 +153,17 @@ PlanningResult run_planning(const PlanningSettings& settings) {
           if (result.truth.empty() || g.frame > result.truth.back().frame)
             result.truth.push_back(g);
         });
+    if (settings.observe) stage->observer = settings.observe(bus);
     return added;
   };
   result.pipeline = run_pipeline(pipeline);
 
   // Score: CR per variant, and what every CAV drove.
-  const GroundTruthTimeline timeline(result.truth);
   for (const PlannerVariant& variant : settings.variants) {
     VariantResult& v = result.variants[variant.name];
-    CollisionRateAccumulator cr(settings.collision);
-    double solve_sum = 0.0;
-    for (const auto& [ego_id, plans] : v.plans_by_ego) {
-      for (const msg::Plan& plan : plans) {
-        ++v.plans;
-        if (plan.status == msg::PlanStatus::kFallback) ++v.fallbacks;
-        solve_sum += plan.solve_time_s;
-        v.solve_ms_max = std::max(v.solve_ms_max, 1e3 * plan.solve_time_s);
-        const auto frame =
-            std::find_if(result.truth.begin(), result.truth.end(),
-                         [&](const msg::GroundTruth& g) { return g.stamp_ns == plan.stamp_ns; });
-        if (frame == result.truth.end()) continue;
-        const auto ego = find_ego(*frame, ego_id);
-        if (!ego) continue;
-        const PlanCollision c = cr.add(plan, *ego, timeline);
-        if (c.collided) {
-          v.collisions.push_back({ego_id, plan.stamp_ns, c.first_collision_t_s.value_or(0.0),
-                                  c.object_id.value_or(0)});
-        }
-      }
-    }
-    v.cr = cr.result();
-    v.solve_ms_mean = v.plans > 0 ? 1e3 * solve_sum / static_cast<double>(v.plans) : 0.0;
+    v = score_plans(std::move(v.plans_by_ego), result.truth, settings.collision);
   }
-  for (const std::string& ego_id : cavs) {
-    if (result.truth.empty()) break;
-    const auto ego = find_ego(result.truth.front(), ego_id);
-    if (!ego) continue;
-    result.driven[ego_id] = closed_loop_metrics(result.truth, ego->object_id);
-  }
+  result.driven = driven_metrics(result.truth, cavs);
   return result;
 }
 

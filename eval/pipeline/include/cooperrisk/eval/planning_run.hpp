@@ -18,7 +18,9 @@
 // PredictionSet the risk service published (per CAV, tick order) and, per CAV, one risk
 // map (the last one stamped at or before `snapshot_time_s`).
 
+#include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,7 +51,7 @@ struct PlanningSettings {
   /// The risk service's field (its maps) and the planners' analytic field.
   risk::RiskFieldConfig risk;
   /// The first variant publishes on v2x/plan (the one the world follows in closed loop);
-  /// the others on <name>/plan.
+  /// the others on <name>/plan. Empty: no planners (perception and prediction only).
   std::vector<PlannerVariant> variants{{"risk_aware", std::nullopt}, {"risk_blind", 0.0}};
   /// The planners' settings (ego_id, node_name, topics and mpc.risk_weight are set per
   /// CAV and variant).
@@ -60,6 +62,10 @@ struct PlanningSettings {
     return c;
   }
   PlanCollisionConfig collision;
+  /// Optional: attaches observers to the run's bus (e.g. a recorder) once every node
+  /// exists, before the first tick; what it returns is kept until the run ends. An
+  /// observer's subscriptions only read, so the run's results do not change.
+  std::function<std::shared_ptr<void>(bus::Bus&)> observe;
 };
 
 /// A stage latency as the nodes reported it on v2x/status.
@@ -102,6 +108,24 @@ struct PlanningResult {
   std::map<std::string, StageLatencyStats> stage_latencies;
   PipelineResult pipeline;
 };
+
+/// The plan topic of variant `index` (planning settings above): v2x/plan for the first,
+/// <name>/plan for the others.
+[[nodiscard]] std::string variant_plan_topic(const std::vector<PlannerVariant>& variants,
+                                             std::size_t index);
+
+/// Scores one variant's plans (per CAV, in tick order) against the ground truth of the
+/// run (every tick, ascending frames): CR with `collision`, the colliding plans, plan and
+/// fallback counts, solve times. A plan whose stamp has no truth frame, or whose ego is
+/// not in that frame, is counted in `plans` but not evaluated.
+[[nodiscard]] VariantResult score_plans(std::map<std::string, std::vector<msg::Plan>> plans_by_ego,
+                                        const std::vector<msg::GroundTruth>& truth,
+                                        const PlanCollisionConfig& collision);
+
+/// What each of `egos` drove over `truth` (closed_loop_metrics of its truth object, found
+/// by agent id in the first frame; an ego absent there is left out).
+[[nodiscard]] std::map<std::string, ClosedLoopMetrics> driven_metrics(
+    const std::vector<msg::GroundTruth>& truth, const std::vector<std::string>& egos);
 
 /// Runs the scenario and scores every variant. Throws std::runtime_error for a scenario
 /// that cannot be built, std::invalid_argument for a bad planner config or predictor.

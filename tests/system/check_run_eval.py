@@ -1,0 +1,106 @@
+#!/usr/bin/env python3
+"""System test: `cooperrisk run` on a short experiment writes metrics.json with every key
+of the issue and a recording; `cooperrisk eval` of that recording gives the same metrics;
+the recording replayed over DDS (Fast DDS -> Cyclone) into `cooperrisk record` and
+evaluated again still gives the same metrics (the round trip record -> replay -> eval).
+Bad input: an unknown config key, a file that is not a recording, a missing file, each
+exit 2 with a message naming it. No fixed sleeps: the recorder stops after the last
+tick's quiet time; replay waits until its topics are matched."""
+import json
+import math
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+cli, deploy = sys.argv[1], pathlib.Path(sys.argv[2]).resolve()
+problems = []
+KEYS = ["scenario", "perception", "predictor", "frames", "ap50", "min_ade", "min_fde", "epa",
+        "tor", "cr", "cr_risk_blind", "closed_loop_collisions", "latency_ms", "wall_s"]
+LABELS = {"scenario", "perception", "predictor"}
+
+
+def run(args, timeout=300):
+    return subprocess.run([cli, *map(str, args)], capture_output=True, text=True, timeout=timeout)
+
+
+def same(a, b, where, skip):
+    """Every key of row a equals b's (numbers within 1e-9 relative)."""
+    for key, value in a.items():
+        if key in skip:
+            continue
+        other = b.get(key, "<missing>")
+        if isinstance(value, float) and isinstance(other, (int, float)):
+            if not math.isclose(value, other, rel_tol=1e-9, abs_tol=1e-12):
+                problems.append(f"{where}: {key} = {other}, live {value}")
+        elif isinstance(value, dict) and isinstance(other, dict):
+            same(value, other, f"{where}.{key}", set())
+        elif value != other:
+            problems.append(f"{where}: {key} = {other!r}, live {value!r}")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    tmp = pathlib.Path(tmp)
+    config = tmp / "short.yaml"
+    config.write_text(f"name: short\nscenario: {deploy / 'scenarios/t_junction.yaml'}\n"
+                      "duration_s: 6\npredictor: map\nsnapshot_time_s: 2\n")
+    live = run(["run", config, "--output", tmp / "live", "--record", tmp / "live.db"])
+    if live.returncode != 0:
+        sys.exit(f"run: exit {live.returncode}: {live.stderr}")
+    metrics = json.loads((tmp / "live" / "metrics.json").read_text())
+    row = metrics["runs"][0]
+    missing = [k for k in KEYS if k not in row]
+    if missing or "config" not in metrics or metrics["config"]["run"]["name"] != "short":
+        problems.append(f"metrics.json: missing keys {missing}, config {metrics.get('config')}")
+    for k in ["ap50", "min_ade", "min_fde", "epa", "tor", "cr", "cr_risk_blind"]:
+        if not isinstance(row.get(k), (int, float)) or not math.isfinite(row[k]):
+            problems.append(f"live {k} = {row.get(k)!r}: expected a finite number")
+    if row.get("frames") != 60 or row.get("perception") != "v2x" or row.get("predictor") != "map":
+        problems.append(f"live row labels: {[row.get(k) for k in ('frames', 'perception', 'predictor')]}")
+    for f in ["report.md", "run_config.yaml", "figure3_cav1.png"]:
+        if not (tmp / "live" / f).is_file():
+            problems.append(f"run did not write {f}")
+
+    evaluated = run(["eval", tmp / "live.db", "--json"])
+    if evaluated.returncode != 0:
+        problems.append(f"eval live.db: exit {evaluated.returncode}: {evaluated.stderr}")
+    else:
+        same(row, json.loads(evaluated.stdout)["runs"][0], "eval(live.db)", {"wall_s"})
+
+    # Round trip over DDS: replay on Fast DDS, record on Cyclone, evaluate the new file.
+    domain = "83"
+    rec = subprocess.Popen([cli, "record", "--bus", "cyclone", "--loopback", "--domain", domain,
+                            "-o", tmp / "replayed.db", "--ticks", "60", "--idle", "1",
+                            "--duration", "120", "--topic", "risk_blind/plan=Plan", "--json", "-q"],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    rep = run(["replay", tmp / "live.db", "--bus", "fastdds", "--loopback", "--domain", domain,
+               "--speed", "2", "--wait-match", "30", "--json", "-q"])
+    rec_out, rec_err = rec.communicate(timeout=180)
+    if rep.returncode != 0 or rec.returncode != 0:
+        problems.append(f"replay exit {rep.returncode}: {rep.stderr}; record exit {rec.returncode}: {rec_err}")
+    else:
+        again = run(["eval", tmp / "replayed.db", "--json"])
+        if again.returncode != 0:
+            problems.append(f"eval replayed.db: exit {again.returncode}: {again.stderr}")
+        else:
+            # The second recorder does not know the live run's labels (run metadata).
+            same(row, json.loads(again.stdout)["runs"][0], "eval(replayed.db)", {"wall_s"} | LABELS)
+
+    # Bad input, each with exit 2 and a message naming the problem.
+    (tmp / "typo.yaml").write_text("duration: 6\n")
+    bad = run(["run", tmp / "typo.yaml", "--output", tmp / "typo"])
+    if bad.returncode != 2 or "duration_s" not in bad.stderr or "typo.yaml" not in bad.stderr:
+        problems.append(f"run with an unknown key: exit {bad.returncode}: {bad.stderr!r}")
+    (tmp / "notes.db").write_text("hello\n")
+    bad = run(["eval", tmp / "notes.db"])
+    if bad.returncode != 2 or "notes.db: not a SQLite database" not in bad.stderr:
+        problems.append(f"eval of a text file: exit {bad.returncode}: {bad.stderr!r}")
+    bad = run(["eval", tmp / "absent.db"])
+    if bad.returncode != 2 or "absent.db" not in bad.stderr:
+        problems.append(f"eval of a missing file: exit {bad.returncode}: {bad.stderr!r}")
+
+for p in problems:
+    print("FAIL:", p)
+print(f"live: AP {row.get('ap50')}, minADE {row.get('min_ade')}, EPA {row.get('epa')}, "
+      f"CR {row.get('cr')} / blind {row.get('cr_risk_blind')}")
+sys.exit(1 if problems else 0)
