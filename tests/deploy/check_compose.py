@@ -60,9 +60,11 @@ for name, svc in services.items():
     if pathlib.PurePosixPath(dds).name != "container.yaml":
         problems.append(f"{name}: --dds {dds}, expected the container profile (deploy/dds/container.yaml)")
     config_file, dds_file = host_path(config), host_path(dds)
-    for f in (config_file, dds_file):
-        if not f.is_file():
-            problems.append(f"{name}: {f} does not exist")
+    missing = [f for f in (config_file, dds_file) if not f.is_file()]
+    for f in missing:
+        problems.append(f"{name}: {f} does not exist")
+    if missing:
+        continue
     # The mount that serves the config must be read-only and come from the same folder.
     mounts = [v for v in svc.get("volumes", []) if isinstance(v, dict) and v.get("type") == "bind"]
     for image_file in (config, dds):
@@ -151,8 +153,15 @@ else:
         problems.append("Dockerfile: the final stage copies nothing from the build stage")
     build_steps = " ".join(stages[0][1])
     for exe in set(kinds):
-        if exe not in build_steps:
-            problems.append(f"Dockerfile: the build stage does not build/copy {exe}")
+        # The build stage copies each executable from where CMake puts it: the same path
+        # below the build tree as in this test's build tree (found by its CMakeCache.txt).
+        exe_path = executables[exe].resolve()
+        root = next((d for d in exe_path.parents if (d / "CMakeCache.txt").is_file()), None)
+        in_tree = f"build/{exe_path.relative_to(root)}" if root else exe
+        if f"--target {exe}" not in build_steps and f" {exe} " not in build_steps:
+            problems.append(f"Dockerfile: the build stage does not build {exe}")
+        if in_tree not in build_steps:
+            problems.append(f"Dockerfile: the build stage does not copy {in_tree}")
     # Every shared library the executables load comes from a package the final stage installs
     # (or from the base image: libc6, libgcc-s1, libstdc++6 are in bookworm-slim).
     base = {"libc6", "libgcc-s1", "libstdc++6"}
