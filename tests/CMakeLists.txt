@@ -94,6 +94,8 @@ set_tests_properties(system_demo system_bench_bus_every_vendor_pair system_confi
                      PROPERTIES LABELS system TIMEOUT 600)
 
 # The role executables' process contract (options, ready line, signals, exit codes).
+cooperrisk_add_gtest(cli_node_process_test PREFIXED SOURCES cli/node_process_test.cpp
+                     LIBRARIES cooperrisk_node_cli LABELS unit)
 add_test(NAME system_role_processes
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_roles.py
          $<TARGET_FILE:cooperrisk-agent> $<TARGET_FILE:cooperrisk-fusion> $<TARGET_FILE:cooperrisk-risk>
