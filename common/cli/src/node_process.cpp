@@ -93,8 +93,10 @@ StopSignal::StopSignal(double timeout_s) {
   struct sigaction action {};
   action.sa_handler = &on_stop_signal;
   sigemptyset(&action.sa_mask);
-  // No SA_RESTART: a blocking call (a condition wait in a spin) returns early.
-  action.sa_flags = 0;
+  // SA_RESTART: the signal may land on any thread, also a DDS vendor's; their system
+  // calls resume instead of failing with EINTR. main() sees the flag at its next spin
+  // timeout (every role spins in steps of at most 20 ms).
+  action.sa_flags = SA_RESTART;
   sigaction(SIGINT, &action, &g_saved.interrupt);
   sigaction(SIGTERM, &action, &g_saved.terminate);
   if (timeout_s > 0.0) {
