@@ -6,7 +6,7 @@ add_library(cooperrisk_tools STATIC
   src/plan_eval_command.cpp src/predict_eval_command.cpp
   src/render_command.cpp
   src/record_command.cpp src/replay_command.cpp
-  src/run_command.cpp src/eval_command.cpp src/sweep_command.cpp
+  src/run_command.cpp src/eval_command.cpp src/sweep_command.cpp src/train_command.cpp
   src/demo_world.cpp src/echo.cpp src/scene_svg.cpp src/subprocess.cpp src/watch_command.cpp)
 target_include_directories(cooperrisk_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -32,3 +32,8 @@ add_test(NAME system_sweep
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/system/check_sweep.py
          $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy)
 set_tests_properties(system_run_eval_round_trip system_sweep PROPERTIES LABELS system TIMEOUT 600)
+# `cooperrisk train` runs cooperrisk-train when it is built, else names what is missing.
+add_test(NAME system_train_front_end
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/system/check_train_cli.py
+         $<TARGET_FILE:cooperrisk> $<TARGET_EXISTS:cooperrisk-train>)
+set_tests_properties(system_train_front_end PROPERTIES LABELS system TIMEOUT 120)

@@ -29,5 +29,7 @@ void add_run_command(CLI::App& app, int& exit_code);
 void add_eval_command(CLI::App& app, int& exit_code);
 /// `cooperrisk sweep CONFIG`: Table 1 and the Figure-4 noise/delay study, in parallel.
 void add_sweep_command(CLI::App& app, int& exit_code);
+/// `cooperrisk train ...`: runs the libtorch training tool cooperrisk-train.
+void add_train_command(CLI::App& app, int& exit_code);
 
 }  // namespace cooperrisk::tools
