@@ -25,3 +25,11 @@ add_library(cooperrisk::perception_adapters ALIAS cooperrisk_perception_adapters
 target_link_libraries(cooperrisk_perception_adapters
   PUBLIC cooperrisk_perception
   PRIVATE cooperrisk_lidar cooperrisk_io_opv2v cooperrisk_warnings)
+
+# An agent's LiDAR view of a world (sensor preset, scene, scan, static regions, poses):
+# shared by the agent node, the detector's tests and benchmarks, and `cooperrisk bench`.
+add_library(cooperrisk_agent_sensor STATIC src/agent_sensor.cpp)
+add_library(cooperrisk::agent_sensor ALIAS cooperrisk_agent_sensor)
+target_link_libraries(cooperrisk_agent_sensor
+  PUBLIC cooperrisk_perception cooperrisk_lidar cooperrisk_world
+  PRIVATE cooperrisk_warnings)

@@ -3,14 +3,14 @@ cooperrisk_add_gtest(agents_box_fit_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/box_f
                      LIBRARIES cooperrisk_perception LABELS unit)
 cooperrisk_add_gtest(agents_lidar_detector_test
                      SOURCES ${CMAKE_CURRENT_LIST_DIR}/lidar_detector_test.cpp
-                     LIBRARIES cooperrisk_perception_adapters cooperrisk_lidar cooperrisk_world
+                     LIBRARIES cooperrisk_perception_adapters cooperrisk_agent_sensor cooperrisk_lidar cooperrisk_world
                                cooperrisk_io_opv2v cooperrisk_core
                      LABELS unit)
 
 if(COOPERRISK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(cooperrisk_perception_bench ${PROJECT_SOURCE_DIR}/tests/bench/perception_bench.cpp)
-  target_link_libraries(cooperrisk_perception_bench PRIVATE cooperrisk_perception_adapters
+  target_link_libraries(cooperrisk_perception_bench PRIVATE cooperrisk_perception_adapters cooperrisk_agent_sensor
                         cooperrisk_lidar cooperrisk_world cooperrisk_core benchmark::benchmark
                         cooperrisk_warnings)
   target_compile_definitions(cooperrisk_perception_bench PRIVATE
@@ -28,8 +28,8 @@ add_library(cooperrisk_detector_calibration_support STATIC
 target_link_libraries(cooperrisk_detector_calibration_support
                       PUBLIC cooperrisk_detector_model_fit cooperrisk_perception
                              cooperrisk_metrics cooperrisk_geometry
-                      PRIVATE cooperrisk_perception_adapters cooperrisk_lidar cooperrisk_world
-                              cooperrisk_core cooperrisk_warnings)
+                      PRIVATE cooperrisk_perception_adapters cooperrisk_agent_sensor cooperrisk_lidar
+                              cooperrisk_world cooperrisk_core cooperrisk_warnings)
 add_executable(cooperrisk_detector_calibration
                ${CMAKE_CURRENT_LIST_DIR}/detector_calibration_main.cpp)
 target_link_libraries(cooperrisk_detector_calibration PRIVATE

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 
+#include "cooperrisk/agents/agent_sensor.hpp"
 #include "cooperrisk/agents/point_cloud_adapters.hpp"
 #include "cooperrisk/geometry/polygon.hpp"
 #include "cooperrisk/geometry/transform.hpp"
@@ -13,8 +13,6 @@
 
 namespace cooperrisk::agents {
 namespace {
-
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 std::int64_t steady_now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -27,23 +25,6 @@ std::uint64_t stable_hash(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
   return h;
-}
-
-msg::Pose3 mount_pose(const sim::LidarMount& m) {
-  return {
-      m.x_m, m.y_m, m.z_m, m.roll_deg * kDegToRad, m.pitch_deg * kDegToRad, m.yaw_deg * kDegToRad};
-}
-
-// World pose of a sensor mounted on a level carrier (roll = pitch = 0: vehicles and
-// masts in our worlds stand on flat ground).
-msg::Pose3 sensor_pose_in_world(const msg::Pose3& carrier, const msg::Pose3& mount) {
-  const double c = std::cos(carrier.yaw_rad), s = std::sin(carrier.yaw_rad);
-  return {carrier.x_m + c * mount.x_m - s * mount.y_m,
-          carrier.y_m + s * mount.x_m + c * mount.y_m,
-          carrier.z_m + mount.z_m,
-          mount.roll_rad,
-          mount.pitch_rad,
-          std::remainder(carrier.yaw_rad + mount.yaw_rad, 2.0 * std::numbers::pi)};
 }
 
 sim::LidarConfig lidar_for(const AgentNodeConfig& config, msg::AgentKind kind,
