@@ -57,6 +57,9 @@ add_test(NAME system_demo COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DI
 add_test(NAME system_bench_bus_every_vendor_pair
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_bench_json.py
          $<TARGET_FILE:cooperrisk>)
+add_test(NAME system_bench_stages
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_bench_stages.py
+         $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy/models)
 add_test(NAME system_config_cli
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_config_cli.py
          $<TARGET_FILE:cooperrisk>)
@@ -87,7 +90,7 @@ add_test(NAME system_render
 add_test(NAME system_record_replay
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_record.py
          $<TARGET_FILE:cooperrisk-world> $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy/scenarios)
-set_tests_properties(system_demo system_bench_bus_every_vendor_pair system_config_cli system_world_lockstep
+set_tests_properties(system_demo system_bench_bus_every_vendor_pair system_bench_stages system_config_cli system_world_lockstep
                      system_agents_lockstep system_fusion_lockstep system_predict_eval
                      system_risk_lockstep system_planner_closed_loop system_render
                      system_record_replay

@@ -4,7 +4,7 @@ add_library(cooperrisk_tools STATIC
   src/bench_command.cpp src/bus_bench.cpp src/config_command.cpp src/demo_command.cpp
   src/demo_perception.cpp src/demo_planning.cpp src/demo_report.cpp src/demo_scene.cpp
   src/plan_eval_command.cpp src/predict_eval_command.cpp
-  src/render_command.cpp
+  src/render_command.cpp src/stage_bench.cpp
   src/record_command.cpp src/replay_command.cpp
   src/run_command.cpp src/eval_command.cpp src/sweep_command.cpp src/train_command.cpp
   src/demo_world.cpp src/echo.cpp src/scene_svg.cpp src/subprocess.cpp src/watch_command.cpp)
@@ -24,6 +24,9 @@ target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_perception_pipeline co
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_render cooperrisk_risk)
 # plan-eval: the pipeline with planners.
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_planning_run)
+# bench: the pipeline's stages on a fixed scene (stage_bench.cpp).
+target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_agent_sensor cooperrisk_fusion
+                      cooperrisk_planner cooperrisk_planner_node cooperrisk_planner_scenario)
 # record and replay (SQLite recordings); the version goes into run_metadata.
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_recorder cooperrisk_experiment)
 set_property(SOURCE src/record_command.cpp src/run_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS

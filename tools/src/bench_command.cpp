@@ -1,5 +1,7 @@
 // `cooperrisk bench bus`: per-hop latency p50/p99 of every vendor pair at 1 KiB and
 // 1 MiB, next to Cyclone's ddsperf measured in the same run on the same settings.
+// `cooperrisk bench`: the pipeline's stages on the fixed scene (stage_bench.hpp), then
+// the bus measurement, as one JSON object or two tables.
 
 #include <unistd.h>
 
@@ -17,6 +19,8 @@
 #include "cooperrisk/core/config.hpp"
 #include "commands.hpp"
 #include "echo.hpp"
+#include "progress_bar.hpp"
+#include "stage_bench.hpp"
 
 namespace cooperrisk::tools {
 namespace {
@@ -33,6 +37,8 @@ struct BenchOptions {
   bool skip_ddsperf = false;
   bool skip_native = false;
   bool json = false;
+  /// Progress lines on stderr even with --json (`cooperrisk bench`).
+  bool progress = false;
   std::uint32_t domain_id = 0;  // 0: derived from the process id
   std::string dds_config_path;  // empty: loopback settings
 };
@@ -68,7 +74,9 @@ std::string fmt(double v) {
   return o.str();
 }
 
-int run_bench(const BenchOptions& o) {
+// The whole measurement: {"settings", "ddsperf": [...], "bus": [...], "fastdds_native": [...]}.
+nlohmann::json measure_bus(const BenchOptions& o) {
+  const bool progress = o.progress || !o.json;
   const std::uint32_t domain = o.domain_id != 0 ? o.domain_id
                                                 : 150 + static_cast<std::uint32_t>(::getpid()) % 80;
   const auto dds = bench_dds(o.dds_config_path, domain);
@@ -91,7 +99,7 @@ int run_bench(const BenchOptions& o) {
   if (!o.skip_ddsperf) {
     for (std::size_t size : o.sizes) {
       for (const char* mode : {"waitset", "listener"}) {
-        if (!o.json) std::cerr << "ddsperf " << mode << " " << size << " B ...\n";
+        if (progress) std::cerr << "ddsperf " << mode << " " << size << " B ...\n";
         auto r = run_ddsperf(size, mode, o.ddsperf_seconds, dds);
         nlohmann::json row = {{"mode", mode}, {"payload_bytes", size}};
         if (r.per_hop) {
@@ -121,7 +129,7 @@ int run_bench(const BenchOptions& o) {
         spec.delivery = delivery;
         spec.dds = dds;
         spec.dds_config_path = o.dds_config_path;
-        if (!o.json) std::cerr << p.name << " " << delivery_name << " " << size << " B ...\n";
+        if (progress) std::cerr << p.name << " " << delivery_name << " " << size << " B ...\n";
         nlohmann::json row = {{"pair", p.name}, {"delivery", delivery_name}, {"payload_bytes", size}};
         try {
           const auto s = run_ping_pong(spec);
@@ -147,7 +155,7 @@ int run_bench(const BenchOptions& o) {
       spec.warmup = size >= 100'000 ? 10 : 100;
       spec.dds = dds;
       spec.dds_config_path = o.dds_config_path;
-      if (!o.json) std::cerr << "fastdds native listener " << size << " B ...\n";
+      if (progress) std::cerr << "fastdds native listener " << size << " B ...\n";
       nlohmann::json row = {{"pair", "fastdds native"}, {"delivery", "listener"}, {"payload_bytes", size}};
       try {
         const auto s = run_native_fastdds_ping_pong(spec);
@@ -162,10 +170,10 @@ int run_bench(const BenchOptions& o) {
     }
   }
 
-  if (o.json) {
-    std::cout << out.dump(2) << "\n";
-    return 0;
-  }
+  return out;
+}
+
+void print_bus(const nlohmann::json& out) {
   std::cout << "\nper-hop latency, microseconds (ping/pong between two processes, RTT/2)\n";
   std::cout << std::left << std::setw(20) << "pair" << std::setw(16) << "delivery" << std::setw(10)
             << "payload" << std::setw(10) << "p50" << std::setw(10) << "p99" << std::setw(8) << "lost"
@@ -199,14 +207,88 @@ int run_bench(const BenchOptions& o) {
               << std::setw(10) << num("p99_us") << std::setw(8) << "-" << "-"
               << (r.contains("error") ? "  ERROR: " + r["error"].get<std::string>() : "") << "\n";
   }
+}
+
+int run_bench(const BenchOptions& o) {
+  const nlohmann::json out = measure_bus(o);
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    print_bus(out);
+  }
+  return 0;
+}
+
+struct StagesOptions {
+  std::size_t repetitions = StageBenchOptions{}.repetitions;
+  std::vector<std::string> only;
+  bool no_bus = false;
+  bool json = false;
+};
+
+std::string ms_text(const std::optional<double>& v) {
+  if (!v) return "null";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(*v < 10 ? 3 : (*v < 100 ? 2 : 1)) << *v;
+  return o.str();
+}
+
+void print_stages(const StageBenchResult& r, std::size_t repetitions) {
+  std::cout << "pipeline stages on " << r.scene.value("scenario", std::string("?")) << " at t = "
+            << fmt(r.scene.value("time_s", 0.0)) << " s (" << repetitions
+            << " timed runs each after warm-up; scene built in " << fmt(r.setup_s) << " s)\n";
+  std::cout << std::left << std::setw(20) << "stage" << std::right << std::setw(12) << "median ms"
+            << std::setw(12) << "p90 ms" << "  " << std::left << "workload\n";
+  for (const StageTiming& t : r.stages) {
+    std::cout << std::left << std::setw(20) << t.name << std::right << std::setw(12)
+              << ms_text(t.median_ms) << std::setw(12) << ms_text(t.p90_ms) << "  " << std::left
+              << (t.unavailable.empty() ? t.workload : "not available: " + t.unavailable) << "\n";
+  }
+}
+
+int run_stages_then_bus(const StagesOptions& o) {
+  StageBenchOptions so;
+  so.repetitions = o.repetitions;
+  so.only = o.only;
+  ProgressBar bar(1);
+  so.progress = [&bar](const std::string& stage, std::size_t done, std::size_t total) {
+    bar.show(0, stage, done == total ? "done" : "timing", total == 0 ? 1.0 : double(done) / double(total));
+  };
+  const StageBenchResult stages = run_stage_bench(so);
+  bar.finish();
+  nlohmann::json out = to_json(stages, o.repetitions);
+  if (!o.json) print_stages(stages, o.repetitions);
+  if (!o.no_bus) {
+    BenchOptions bo;
+    bo.json = o.json;
+    bo.progress = true;
+    nlohmann::json bus = measure_bus(bo);
+    if (!o.json) print_bus(bus);
+    nlohmann::json pairs = std::move(bus["bus"]);
+    bus.erase("bus");
+    bus["pairs"] = std::move(pairs);
+    out["bus"] = std::move(bus);
+  }
+  if (o.json) std::cout << out.dump(2) << "\n";
   return 0;
 }
 
 }  // namespace
 
 void add_bench_command(CLI::App& app, int& exit_code) {
-  auto* bench = app.add_subcommand("bench", "Benchmarks");
-  bench->require_subcommand(1);
+  auto* bench = app.add_subcommand(
+      "bench", "Benchmarks: the pipeline's stages on a fixed scene, then the bus (`bench bus`)");
+  bench->require_subcommand(0, 1);
+  auto so = std::make_shared<StagesOptions>();
+  std::string stage_list;
+  for (const std::string& n : stage_names()) stage_list += (stage_list.empty() ? "" : ", ") + n;
+  bench->add_option("--repetitions", so->repetitions, "timed runs per stage (after a warm-up run)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10000}))
+      ->capture_default_str();
+  bench->add_option("--only", so->only, "stages to run, comma separated: " + stage_list)
+      ->delimiter(',');
+  bench->add_flag("--no-bus", so->no_bus, "skip the DDS measurement (`bench bus`)");
+  bench->add_flag("--json", so->json, "print one JSON object instead of tables");
 
   auto bo = std::make_shared<BenchOptions>();
   auto* b = bench->add_subcommand("bus", "Per-hop latency of every vendor pair vs ddsperf");
@@ -230,6 +312,14 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   b->add_flag("--json", bo->json, "print one JSON object instead of a table");
   b->callback([bo, &exit_code] { exit_code = run_bench(*bo); });
+  bench->callback([bench, b, so, stage_list, &exit_code] {
+    if (bench->got_subcommand(b)) return;  // `bench bus` ran
+    if (const std::string bad = unknown_stages(so->only); !bad.empty()) {
+      throw CLI::ValidationError("--only", "unknown stage(s) " + bad + "; the stages are " +
+                                               stage_list);
+    }
+    exit_code = run_stages_then_bus(*so);
+  });
 
 
   auto eo = std::make_shared<EchoOptions>();
