@@ -15,7 +15,7 @@ namespace {
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 
-extern "C" void on_stop_signal(int signal_number) { g_signal.store(signal_number); }
+extern "C" void cooperrisk_cli_on_stop_signal(int signal_number) { g_signal.store(signal_number); }
 
 struct SavedHandlers {
   struct sigaction interrupt {};
@@ -91,7 +91,7 @@ StopSignal::StopSignal(double timeout_s) {
   if (g_installed.exchange(true)) throw std::logic_error("cli::StopSignal: one at a time");
   g_signal = 0;
   struct sigaction action {};
-  action.sa_handler = &on_stop_signal;
+  action.sa_handler = &cooperrisk_cli_on_stop_signal;
   sigemptyset(&action.sa_mask);
   // SA_RESTART: the signal may land on any thread, also a DDS vendor's; their system
   // calls resume instead of failing with EINTR. main() sees the flag at its next spin
