@@ -32,6 +32,14 @@ target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_recorder cooperrisk_ex
 set_property(SOURCE src/record_command.cpp src/run_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              COOPERRISK_VERSION="${PROJECT_VERSION}")
 
+# launch: the deployment file model and the launcher's decisions (unit-tested), and the
+# launcher itself.
+add_library(cooperrisk_deployment STATIC src/deployment.cpp)
+target_include_directories(cooperrisk_deployment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cooperrisk_deployment PUBLIC cooperrisk_bus_factory cooperrisk_core PRIVATE cooperrisk_warnings)
+target_sources(cooperrisk_tools PRIVATE src/launch_command.cpp)
+target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_deployment cooperrisk_node_cli)
+
 add_executable(cooperrisk cooperrisk/main.cpp)
 target_link_libraries(cooperrisk PRIVATE cooperrisk_tools cooperrisk_warnings)
 

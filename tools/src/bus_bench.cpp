@@ -43,13 +43,6 @@ std::string topic_prefix_for_this_run() {
 
 }  // namespace
 
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size())));
-  return values[std::clamp<std::size_t>(rank, 1, values.size()) - 1];
-}
-
 LatencyStats summarize(const std::vector<double>& values_us, std::size_t lost) {
   LatencyStats s;
   s.samples = values_us.size();

@@ -12,6 +12,7 @@
 #include "cooperrisk/bus/bus.hpp"
 #include "cooperrisk/bus/bus_factory.hpp"
 #include "cooperrisk/bus/dds_config.hpp"
+#include "percentile.hpp"
 
 namespace cooperrisk::tools {
 
@@ -24,8 +25,6 @@ struct LatencyStats {
   double mean_us = 0;
 };
 
-/// Nearest-rank percentile (q in [0, 1]) of `values`; 0 when empty.
-[[nodiscard]] double percentile(std::vector<double> values, double q);
 [[nodiscard]] LatencyStats summarize(const std::vector<double>& values_us, std::size_t lost);
 
 struct PingPongSpec {

@@ -31,5 +31,7 @@ void add_eval_command(CLI::App& app, int& exit_code);
 void add_sweep_command(CLI::App& app, int& exit_code);
 /// `cooperrisk train ...`: runs the libtorch training tool cooperrisk-train.
 void add_train_command(CLI::App& app, int& exit_code);
+/// `cooperrisk launch DEPLOYMENT.yaml`: starts and supervises a deployment's processes.
+void add_launch_command(CLI::App& app, int& exit_code);
 
 }  // namespace cooperrisk::tools
