@@ -128,6 +128,18 @@ add_test(NAME deploy_default_deployment_one_host
          $<TARGET_FILE:cooperrisk-recorder>)
 set_tests_properties(deploy_default_deployment_one_host PROPERTIES LABELS system TIMEOUT 300)
 
+# cooperrisk launch: the deployment file model (unit), and the launcher with the shipped
+# deployments: a 10 s run, a roadside agent killed (never / on-failure), the risk service
+# killed and restarted (planners fall back, then resume).
+cooperrisk_add_gtest(tools_deployment_test PREFIXED SOURCES tools/deployment_test.cpp
+                     LIBRARIES cooperrisk_deployment LABELS unit)
+foreach(mode default kill_rsu kill_risk)
+  add_test(NAME system_launch_${mode}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_launch.py
+           $<TARGET_FILE:cooperrisk> $<TARGET_FILE:cooperrisk-planner> ${PROJECT_SOURCE_DIR}/deploy ${mode})
+  set_tests_properties(system_launch_${mode} PROPERTIES LABELS system TIMEOUT 240 RUN_SERIAL ON)
+endforeach()
+
 if(COOPERRISK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(cooperrisk_msg_bench bench/msg_bench.cpp)
