@@ -25,7 +25,11 @@ msg::Detection car(double x, double y) {
 msg::DetectionFrame frame_of(const std::string& id, std::uint32_t seq, std::int64_t capture_ns,
                              msg::Pose3 pose = {0, 0, 2, 0, 0, 0},
                              std::vector<msg::Detection> dets = {car(10, 0), car(20, 5)}) {
-  return {id, seq, capture_ns, capture_ns + 50 * kMs, pose, std::move(dets)};
+  // Published 50 ms after capture; saturated so the extreme stamps below stay defined.
+  const std::int64_t latest = std::numeric_limits<std::int64_t>::max() - 50 * kMs;
+  const std::int64_t publish_ns =
+      capture_ns > latest ? std::numeric_limits<std::int64_t>::max() : capture_ns + 50 * kMs;
+  return {id, seq, capture_ns, publish_ns, pose, std::move(dets)};
 }
 
 msg::AgentInfo info_of(const std::string& id, double range_m) {
