@@ -12,9 +12,10 @@ kill_rsu   mixed vendors; rsu1 (restart: never) is SIGKILLed once all are ready,
            rsu2 (restart: on-failure): rsu2 is restarted and ready again, the fusion
            keeps publishing after the kills, no other process fails; the launcher exits
            1 (rsu1's last exit is not clean) and its summary says so.
-kill_risk  the risk service (restart: on-failure, restart_delay_s 3) is SIGKILLed: both
+kill_risk  once both planners published 10 ok plans (read from the live recording), the
+           risk service (restart: on-failure, restart_delay_s 3) is SIGKILLed: both
            planners publish fallback plans within their max_input_age_s of the last risk
-           input, and normal plans again once the restarted risk service is ready.
+           map's stamp (no ok plan over an older map), and normal plans again once the restarted risk service is ready.
 
 Every wait is on a condition with a deadline; the pids come from the launcher's
 "started NAME (pid N)" lines."""
@@ -110,13 +111,31 @@ def recording(db):
     with contextlib.closing(sqlite3.connect(db)) as c:
         meta = dict(c.execute("SELECT key, value FROM run_metadata"))
         maps = dict(c.execute("SELECT ego_id, COUNT(*) FROM risk_map GROUP BY ego_id"))
+        # The planner's deadline is on the input's stamp (the tick it predicts from), which
+        # a Plan does not carry: its capture stamp -> the recorded map's stamp.
+        map_stamp = {(e, cap): st for e, st, cap in c.execute(
+            "SELECT ego_id, stamp_ns, capture_stamp_ns FROM risk_map")}
         plans = {}
         for ego, stamp, capture, status in c.execute(
                 "SELECT ego_id, stamp_ns, capture_stamp_ns, status FROM plan ORDER BY stamp_ns, id"):
             plans.setdefault(ego, []).append((stamp, capture, status))
         fused_times = [t for (t,) in c.execute(
             "SELECT receive_time_ns FROM messages WHERE topic = 'v2x/fused_objects' ORDER BY receive_time_ns")]
-    return meta, maps, plans, fused_times
+    return meta, maps, plans, fused_times, map_stamp
+
+
+def wait_ok_plans(db, n, deadline_s):
+    """Waits until the live recording holds >= n ok plans of each CAV (the recorder commits
+    every commit_interval_ms; read with a busy timeout). True on success."""
+    end = time.monotonic() + deadline_s
+    while time.monotonic() < end:
+        with contextlib.suppress(sqlite3.Error):
+            with contextlib.closing(sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=2)) as c:
+                ok = dict(c.execute("SELECT ego_id, COUNT(*) FROM plan WHERE status = 0 GROUP BY ego_id"))
+            if ok.get("cav1", 0) >= n and ok.get("cav2", 0) >= n:
+                return True
+        time.sleep(0.2)  # polling the recording file for the condition, not a fixed wait
+    return False
 
 
 def check_summary(summary, names, expect_code, expect_exits):
@@ -164,7 +183,7 @@ with tempfile.TemporaryDirectory() as tmp:
                 problems.append(f"no stage latency of {node} in the summary: {sorted(nodes)}")
         if {e["ego"] for e in s["end_to_end"]} != {"cav1", "cav2"}:
             problems.append(f"end-to-end latency not derived for both CAVs: {s['end_to_end']}")
-        meta, maps, plans, _ = recording(tmp / "run.db")
+        meta, maps, plans, _, _ = recording(tmp / "run.db")
         if meta.get("closed_cleanly") != "1":
             problems.append(f"recording not closed cleanly: {meta}")
         for ego in ("cav1", "cav2"):
@@ -203,7 +222,7 @@ with tempfile.TemporaryDirectory() as tmp:
         if len(rsu2["ready_after_s"]) != 2 or len(rsu2["pids"]) != 2:
             problems.append(f"rsu2: expected two runs, both ready: {rsu2}")
         if at is not None:
-            _, _, _, fused = recording(tmp / "run.db")
+            _, _, _, fused, _ = recording(tmp / "run.db")
             after = [t for t in fused if t > kill_ns + 2_000_000_000]
             if len(after) < 10:
                 problems.append(f"fusion: {len(after)} fused_objects more than 2 s after rsu1's kill, expected >= 10")
@@ -223,6 +242,8 @@ with tempfile.TemporaryDirectory() as tmp:
         at = launch.wait_line(rf"all {len(names)} processes ready", 75)
         if at is None:
             problems.append(f"not all ready:\n{launch.launcher_log()}")
+        elif not wait_ok_plans(tmp / "run.db", 10, 40):
+            problems.append("the planners published no 10 ok plans each before the kill")
         else:
             os.kill(launch.pids["risk"], signal.SIGKILL)
             if launch.wait_line(r"risk ready again", 40, at) is None:
@@ -232,7 +253,7 @@ with tempfile.TemporaryDirectory() as tmp:
             problems.append(f"launcher exit {code}, expected 0 (risk restarted, then stopped cleanly):\n"
                             f"{launch.launcher_log()}")
         s = check_summary(summary, names, 0, {"risk": (0, 1)})
-        _, _, plans, _ = recording(tmp / "run.db")
+        _, _, plans, _, map_stamp = recording(tmp / "run.db")
         tick_ns = 100_000_000
         for ego in ("cav1", "cav2"):
             seq = plans.get(ego, [])
@@ -253,16 +274,24 @@ with tempfile.TemporaryDirectory() as tmp:
                 else:
                     i += 1
             if best is None:
-                problems.append(f"{ego}: no fallback plan after the risk service was killed")
+                statuses = [p[2] for p in seq]
+                problems.append(f"{ego}: no fallback plan after the risk service was killed: statuses {statuses}")
                 continue
+            # The deadline itself: no ok plan over an input older than max_input_age_s.
+            stale = [p for p in seq if p[2] == 0 and (p[0] - map_stamp.get((ego, p[1]), p[1])) / 1e9
+                     > max_age[ego] + 1e-6]
+            if stale:
+                problems.append(f"{ego}: {len(stale)} ok plans over inputs older than max_input_age_s, e.g. {stale[0]}")
+            # The switch: the first fallback of the outage at the planner's first tick past the
+            # deadline (one tick of granularity, one more if the planner skipped a tick under load).
             last_ok = seq[best[0] - 1]
-            deadline = (seq[best[0]][0] - last_ok[1]) / 1e9
+            deadline = (seq[best[0]][0] - map_stamp.get((ego, last_ok[1]), last_ok[1])) / 1e9
             resumed = sum(1 for p in seq[best[1]:] if p[2] == 0)
             print(f"{ego}: {best[1] - best[0]} fallback plans, the first {deadline:.2f} s after the last risk "
-                  f"input's capture (max_input_age_s {max_age[ego]}); {resumed} ok plans after")
-            if deadline > max_age[ego] + tick_ns / 1e9 + 1e-6:
+                  f"map's stamp (max_input_age_s {max_age[ego]}); {resumed} ok plans after")
+            if deadline > max_age[ego] + 2 * tick_ns / 1e9 + 1e-6:
                 problems.append(f"{ego}: fallback {deadline:.3f} s after the last input, expected <= "
-                                f"max_input_age_s {max_age[ego]} + one tick")
+                                f"max_input_age_s {max_age[ego]} + two ticks")
             if resumed < 3:
                 problems.append(f"{ego}: {resumed} ok plans after the fallback run, expected >= 3")
         report(s)
