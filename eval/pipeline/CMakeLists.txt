@@ -4,6 +4,7 @@ add_library(cooperrisk_perception_pipeline STATIC src/perception_pipeline.cpp)
 target_include_directories(cooperrisk_perception_pipeline PUBLIC include)
 target_link_libraries(cooperrisk_perception_pipeline
   PUBLIC cooperrisk_agent_node cooperrisk_fusion_node cooperrisk_world cooperrisk_metrics
+         cooperrisk_bus_factory
   PRIVATE cooperrisk_geometry cooperrisk_core cooperrisk_warnings)
 
 # The pipeline with the risk service and planners (risk-aware and risk-blind variants):

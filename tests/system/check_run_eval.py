@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """System test: `cooperrisk run` on a short experiment writes metrics.json with every key
-of the issue and a recording; `cooperrisk eval` of that recording gives the same metrics;
+of the issue and a recording; the same run over DDS (`--bus cyclone`) gives the same
+metrics; `cooperrisk eval` of that recording gives the same metrics;
 the recording replayed over DDS (Fast DDS -> Cyclone) into `cooperrisk record` and
 evaluated again still gives the same metrics (the round trip record -> replay -> eval).
 Bad input: an unknown config key, a file that is not a recording, a missing file, each
@@ -85,6 +86,20 @@ with tempfile.TemporaryDirectory() as tmp:
         else:
             # The second recorder does not know the live run's labels (run metadata).
             same(row, json.loads(again.stdout)["runs"][0], "eval(replayed.db)", {"wall_s"} | LABELS)
+
+    # The same run with its nodes talking over DDS (one Cyclone participant, loopback):
+    # scored from its recording, the same perception, prediction and planning metrics.
+    # Machine-dependent keys aside, plan_fallbacks may differ: DDS orders samples per
+    # topic only, so a planner can see the risk node's tick report before that tick's
+    # map (docs/experiments.md).
+    dds = run(["run", config, "--output", tmp / "dds", "--bus", "cyclone", "--json"])
+    if dds.returncode != 0:
+        problems.append(f"run --bus cyclone: exit {dds.returncode}: {dds.stderr}")
+    else:
+        dds_row = json.loads(dds.stdout)["runs"][0]
+        same(row, dds_row, "run --bus cyclone",
+             {"wall_s", "latency_ms", "plan_solve_ms_mean", "plan_fallbacks"})
+        print(f"over DDS: {dds_row['plan_fallbacks']} fallback plans of {dds_row['plans']}")
 
     # Bad input, each with exit 2 and a message naming the problem.
     (tmp / "typo.yaml").write_text("duration: 6\n")

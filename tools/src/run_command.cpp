@@ -5,11 +5,14 @@
 // config as resolved (run_config.yaml) and Figure-3 panels. With --record the run's
 // messages also go into a SQLite recording that `cooperrisk eval` scores to the same
 // metrics (eval/recorded_run.hpp).
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -29,6 +32,8 @@ namespace {
 
 struct RunOptions {
   std::string config;
+  std::string bus;  // "" = the config's
+  std::optional<std::uint32_t> domain;
   std::string output;
   std::string record;
   bool force = false;
@@ -64,6 +69,7 @@ nlohmann::json run_config_summary(const eval::RunConfig& c, const std::string& s
           {"detector", name_of(c.detector)},
           {"planning", c.planning},
           {"closed_loop", c.closed_loop},
+          {"bus", name_of(c.bus)},
           {"link",
            {{"latency_fixed_s", c.link.latency_fixed_s},
             {"drop_probability", c.link.drop_probability},
@@ -74,12 +80,14 @@ nlohmann::json run_config_summary(const eval::RunConfig& c, const std::string& s
 }
 
 RunOutcome execute_run(const eval::RunConfig& config, const std::string& record_path,
-                       bool overwrite_recording, bool progress) {
+                       bool overwrite_recording, bool progress, std::uint32_t dds_domain) {
+  if (config.bus != bus::BusKind::kInProcess && record_path.empty())
+    throw std::invalid_argument("a run over DDS is scored from its recording: give a path");
   const sim::ScenarioConfig scenario =
       config.scenario.empty() ? config::load_string<sim::ScenarioConfig>(
                                     kDefaultScenarioYaml, "embedded crossroad_signal.yaml")
                               : config::load_file<sim::ScenarioConfig>(config.scenario);
-  eval::PlanningSettings settings = eval::planning_settings(config, scenario);
+  eval::PlanningSettings settings = eval::planning_settings(config, scenario, dds_domain);
   eval::RunLabels labels{
       settings.pipeline.scenario.name, name_of(config.perception), config.predictor, {}, 0.0};
   for (const eval::PlannerVariant& v : settings.variants) labels.variants.push_back(v.name);
@@ -127,6 +135,15 @@ RunOutcome execute_run(const eval::RunConfig& config, const std::string& record_
     if (!writer->error().empty() || !writer->close()) throw std::runtime_error(writer->error());
   }
   labels.wall_s = out.result.pipeline.wall_s;
+  if (config.bus != bus::BusKind::kInProcess) {
+    // Over DDS the per-tick records are not kept in flight: rebuild them from the
+    // recording (grouped by stamp, eval/recorded_run.hpp) and score that.
+    auto rebuilt = eval::load_recorded_run(record_path, settings.collision);
+    if (!rebuilt) throw std::runtime_error(rebuilt.error());
+    rebuilt->result.snapshot_maps = std::move(out.result.snapshot_maps);
+    rebuilt->result.pipeline.wall_s = out.result.pipeline.wall_s;
+    out.result = std::move(rebuilt->result);
+  }
   out.metrics["runs"].push_back(
       eval::run_metrics_row(labels, out.result, config.closed_loop ? &out.result : nullptr));
   out.metrics["config"] = eval::metrics_config(summary);
@@ -154,6 +171,7 @@ void write_run_outputs(const std::string& dir, const eval::RunConfig& config, co
     << c["link"]["position_noise_m"].get<double>() << " m / "
     << c["link"]["heading_noise_deg"].get<double>() << " deg"
     << (c["closed_loop"].get<bool>() ? "; closed loop (the CAVs drive the risk-aware plans)" : "")
+    << "; bus " << c["bus"].get<std::string>()
     << ". The run config as resolved: `run_config.yaml`; every number: `metrics.json`.\n\n"
     << eval::summary_table(run.metrics, true) << "\n";
   for (const DemoFigure& f : panels)
@@ -176,8 +194,23 @@ int run_run(const RunOptions& o) {
           ? "out/run/" + (config.name.empty() ? std::filesystem::path(o.config).stem().string()
                                               : config.name)
           : o.output;
+  if (!o.bus.empty()) {
+    for (const auto& [kind, name] : enum_names(bus::BusKind{})) {
+      if (name == o.bus) config.bus = kind;
+    }
+  }
+  std::string record = o.record;
+  bool overwrite = o.force;
+  if (config.bus != bus::BusKind::kInProcess && record.empty()) {
+    record = (std::filesystem::path(output) / "run.db").string();
+    overwrite = true;
+    std::filesystem::create_directories(output);
+  }
+  // A domain of its own per process, so that parallel runs (a sweep) do not meet.
+  const std::uint32_t domain =
+      o.domain.value_or(100U + static_cast<std::uint32_t>(::getpid()) % 100U);
   try {
-    const RunOutcome run = execute_run(config, o.record, o.force, !o.json);
+    const RunOutcome run = execute_run(config, record, overwrite, !o.json, domain);
     write_run_outputs(output, config, run, o.figures);
     if (o.json) {
       std::cout << run.metrics.dump(2) << "\n";
@@ -208,6 +241,12 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("config", o->config, "run config (YAML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", o->output, "output directory (default out/run/<name>)");
   cmd->add_option("--record", o->record, "also record every topic into this SQLite file");
+  cmd->add_option("--bus", o->bus,
+                  "inproc, or fastdds / cyclone: the nodes talk over DDS on loopback (default: "
+                  "the config's; recorded to DIR/run.db and scored from it)")
+      ->check(CLI::IsMember({"inproc", "fastdds", "cyclone"}));
+  cmd->add_option("--domain", o->domain, "DDS domain with --bus (default 100 + pid % 100)")
+      ->check(CLI::Range(0, 232));
   cmd->add_flag("--force", o->force, "replace an existing recording");
   cmd->add_flag("!--no-figures", o->figures, "skip the Figure-3 PNGs");
   cmd->add_flag("--json", o->json, "print metrics.json on stdout (no progress bar)");

@@ -20,11 +20,13 @@ struct RunOutcome {
                                                 const std::string& scenario_name);
 
 /// Runs `config` (its scenario file, or the embedded default when empty); records every
-/// topic into `record_path` when not empty; a progress bar on stderr when `progress`.
+/// topic into `record_path` when not empty (required over DDS: the run is scored from
+/// it); a progress bar on stderr when `progress`; a DDS bus uses `dds_domain`.
 /// Throws config::ConfigError for a bad scenario file, std::runtime_error when the run
 /// or the recording fails.
 [[nodiscard]] RunOutcome execute_run(const eval::RunConfig& config, const std::string& record_path,
-                                     bool overwrite_recording, bool progress);
+                                     bool overwrite_recording, bool progress,
+                                     std::uint32_t dds_domain = 0);
 
 /// DIR/metrics.json, run_config.yaml, report.md and (when `figures` and the run kept risk
 /// maps) figure3_<cav>.png.

@@ -39,7 +39,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   return c;
 }
 
-PlanningSettings planning_settings(const RunConfig& c, sim::ScenarioConfig scenario) {
+PlanningSettings planning_settings(const RunConfig& c, sim::ScenarioConfig scenario,
+                                   std::uint32_t dds_domain) {
   validate(c);
   if (c.seed) scenario.seed = *c.seed;
   PlanningSettings s;
@@ -48,6 +49,8 @@ PlanningSettings planning_settings(const RunConfig& c, sim::ScenarioConfig scena
   s.pipeline.detector = c.detector;
   s.pipeline.link = c.link;
   s.pipeline.closed_loop = c.closed_loop;
+  s.pipeline.bus = c.bus;
+  s.pipeline.dds = bus::loopback_dds_config(dds_domain);
   s.perception = c.perception;
   s.snapshot_time_s = c.snapshot_time_s;
   s.predictor = c.predictor;

@@ -29,6 +29,43 @@ std::vector<msg::Box3> ground_truth_in_view(const msg::GroundTruth& truth,
   return boxes;
 }
 
+namespace {
+
+// Lock-step over DDS: before each tick, wait (spinning) until every node reported the
+// last one, resending it while a report is missing; then the last tick's reports and
+// what is still in flight.
+void run_over_dds(bus::Bus& bus, sim::WorldNode& world, int ticks, double drain_s) {
+  using std::chrono::steady_clock;
+  const auto seconds = [](double s) {
+    return std::chrono::duration_cast<steady_clock::duration>(std::chrono::duration<double>(s));
+  };
+  const auto wait_for_peers = [&] {
+    const auto deadline = steady_clock::now() + seconds(world.config().lock_step_timeout_s);
+    auto resend = steady_clock::now() + seconds(world.config().lock_step_resend_s);
+    while (!world.peers_caught_up()) {
+      if (steady_clock::now() > deadline)
+        throw std::runtime_error("lock-step over DDS: a node did not report tick " +
+                                 std::to_string(world.counters().ticks - 1) + " within " +
+                                 std::to_string(world.config().lock_step_timeout_s) + " s");
+      if (steady_clock::now() > resend) {
+        world.republish_last_tick();
+        resend += seconds(world.config().lock_step_resend_s);
+      }
+      bus.spin_once(std::chrono::milliseconds(1));
+    }
+  };
+  for (int k = 0; k < ticks; ++k) {
+    if (k > 0) wait_for_peers();
+    world.publish_next_tick();
+    bus.spin_once(std::chrono::nanoseconds(0));
+  }
+  wait_for_peers();
+  const auto drained = steady_clock::now() + seconds(drain_s);
+  while (steady_clock::now() < drained) bus.spin_once(std::chrono::milliseconds(1));
+}
+
+}  // namespace
+
 PipelineResult run_pipeline(const PipelineSettings& settings) {
   PipelineResult result;
   const sim::ScenarioConfig scenario =
@@ -42,7 +79,12 @@ PipelineResult run_pipeline(const PipelineSettings& settings) {
   if (!site) throw std::runtime_error(error);
 
   SystemClock clock;
-  bus::InProcessBus bus(clock);
+  const std::unique_ptr<bus::Bus> owned_bus =
+      settings.bus == bus::BusKind::kInProcess
+          ? std::make_unique<bus::InProcessBus>(clock)
+          : bus::make_bus(settings.bus, settings.dds, "pipeline", clock);
+  bus::Bus& bus = *owned_bus;
+  auto* const inproc = dynamic_cast<bus::InProcessBus*>(&bus);
   std::vector<std::unique_ptr<agents::AgentNode>> agent_nodes;
   for (const sim::AgentState& a : site->agents) {
     agents::AgentNodeConfig c;
@@ -101,15 +143,21 @@ PipelineResult run_pipeline(const PipelineSettings& settings) {
   sim::WorldNode world_node(bus, *world, world_config);
   const auto started = std::chrono::steady_clock::now();
   const int ticks = static_cast<int>(std::lround(settings.duration_s * world_config.rate_hz));
-  for (int k = 0; k < ticks; ++k) {
-    world_node.publish_next_tick();
-    bus.spin_until_idle();
-    if (!world_node.peers_caught_up()) throw std::runtime_error("lock-step broken");
-    for (auto& [name, record] : open) {
-      record.truth = current;
-      result.ticks[name].push_back(std::move(record));
+  if (inproc != nullptr) {
+    for (int k = 0; k < ticks; ++k) {
+      world_node.publish_next_tick();
+      inproc->spin_until_idle();
+      if (!world_node.peers_caught_up()) throw std::runtime_error("lock-step broken");
+      for (auto& [name, record] : open) {
+        record.truth = current;
+        result.ticks[name].push_back(std::move(record));
+      }
+      open.clear();
     }
-    open.clear();
+  } else {
+    run_over_dds(bus, world_node, ticks, settings.dds_drain_s);
+    result.own_frames.clear();
+    result.shared_frames.clear();
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   for (std::size_t i = 0; i < fusion_nodes.size(); ++i) {

@@ -44,6 +44,9 @@ struct RunConfig {
   bool planning = true;
   /// The CAVs drive the risk-aware plans (closed-loop collisions and progress).
   bool closed_loop = false;
+  /// The bus the run's nodes share: inproc (deterministic, default), or fastdds / cyclone
+  /// (one DDS participant on loopback; the run is scored from its recording).
+  bus::BusKind bus = bus::BusKind::kInProcess;
   /// World time of the risk map kept per CAV for the figures [s].
   double snapshot_time_s = 8.0;
   risk::RiskFieldConfig risk;
@@ -63,6 +66,7 @@ struct RunConfig {
     v("link", link, "every agent's V2X link");
     v("planning", planning, "run the planners (risk-aware and risk-blind): CR");
     v("closed_loop", closed_loop, "the CAVs drive the risk-aware plans");
+    v("bus", bus, "inproc, or fastdds / cyclone (the nodes talk over DDS on loopback)");
     v("snapshot_time_s", snapshot_time_s, "world time of the risk map kept for figures [s]");
     v("risk", risk, "risk field of the risk service and the planners");
     v("mpc", mpc, "the planners' MPC (risk_weight is the risk-aware variant's)");
@@ -80,8 +84,10 @@ void validate(const RunConfig& config);
 [[nodiscard]] RunConfig load_run_config(const std::filesystem::path& file);
 
 /// The planning settings of `config` on `scenario` (the loaded scenario file or the
-/// caller's default), with the seed override applied.
+/// caller's default), with the seed override applied; a DDS bus uses `dds_domain` on
+/// loopback.
 [[nodiscard]] PlanningSettings planning_settings(const RunConfig& config,
-                                                 sim::ScenarioConfig scenario);
+                                                 sim::ScenarioConfig scenario,
+                                                 std::uint32_t dds_domain = 0);
 
 }  // namespace cooperrisk::eval

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cooperrisk/agents/agent_node.hpp"
+#include "cooperrisk/bus/bus_factory.hpp"
 #include "cooperrisk/eval/average_precision.hpp"
 #include "cooperrisk/fusion/fusion_node.hpp"
 #include "cooperrisk/sim/world_node.hpp"
@@ -46,6 +47,17 @@ struct PipelineSettings {
   /// CAVs follow their v2x/plan (the world's closed loop); otherwise the traffic model
   /// drives them.
   bool closed_loop = false;
+  /// The bus every node of the run shares. In-process (default): deterministic, and the
+  /// per-tick records of PipelineResult::ticks / own_frames / shared_frames are kept.
+  /// Fast DDS or Cyclone: one participant in this process on `dds`, the nodes talk through
+  /// DDS (lock-step by the world's protocol, ticks resent while a report is missing); DDS
+  /// orders samples per instance only, so the per-tick records are left empty — score
+  /// such a run from its recording (observe it with a Recorder; recorded_run.hpp), which
+  /// groups by stamp. After the last tick the run waits for every node's report and
+  /// then delivers what is still in flight for `dds_drain_s`.
+  bus::BusKind bus = bus::BusKind::kInProcess;
+  bus::DdsConfig dds = bus::loopback_dds_config(0);
+  double dds_drain_s = 0.3;
   /// Optional: builds more nodes on the run's bus once the fusion nodes exist; the run
   /// keeps them (AddedNodes::owner) while the bus and the world source live.
   std::function<AddedNodes(bus::Bus&, const sim::WorldSource&)> add_nodes;
