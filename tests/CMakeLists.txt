@@ -130,10 +130,10 @@ set_tests_properties(deploy_default_deployment_one_host PROPERTIES LABELS system
 
 # cooperrisk launch: the deployment file model (unit), and the launcher with the shipped
 # deployments: a 10 s run, a roadside agent killed (never / on-failure), the risk service
-# killed and restarted (planners fall back, then resume).
+# killed and restarted (planners fall back, then resume), a process never ready, a bad file.
 cooperrisk_add_gtest(tools_deployment_test PREFIXED SOURCES tools/deployment_test.cpp
                      LIBRARIES cooperrisk_deployment LABELS unit)
-foreach(mode default kill_rsu kill_risk)
+foreach(mode default kill_rsu kill_risk not_ready)
   add_test(NAME system_launch_${mode}
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_launch.py
            $<TARGET_FILE:cooperrisk> $<TARGET_FILE:cooperrisk-planner> ${PROJECT_SOURCE_DIR}/deploy ${mode})

@@ -3,7 +3,7 @@
 deployment files (deploy/deployments/default.yaml, mixed_vendor.yaml) on loopback, the
 recorder writing to a temporary file. Usage:
 
-  check_launch.py COOPERRISK PLANNER_EXE DEPLOY_DIR default|kill_rsu|kill_risk
+  check_launch.py COOPERRISK PLANNER_EXE DEPLOY_DIR default|kill_rsu|kill_risk|not_ready
 
 default    the default deployment for duration_s = 10 wall seconds: every process ready,
            the recording holds risk maps and plans of both CAVs, every process exits 0,
@@ -16,6 +16,9 @@ kill_risk  once both planners published 10 ok plans (read from the live recordin
            risk service (restart: on-failure, restart_delay_s 3) is SIGKILLed: both
            planners publish fallback plans within their max_input_age_s of the last risk
            map's stamp (no ok plan over an older map), and normal plans again once the restarted risk service is ready.
+
+not_ready  a planner alone (no world: no Status) is stopped after ready_timeout_s, exit 1
+           naming it; a mistyped key in the file exits 2 before anything starts.
 
 Every wait is on a condition with a deadline; the pids come from the launcher's
 "started NAME (pid N)" lines."""
@@ -295,6 +298,26 @@ with tempfile.TemporaryDirectory() as tmp:
             if resumed < 3:
                 problems.append(f"{ego}: {resumed} ok plans after the fallback run, expected >= 3")
         report(s)
+    elif mode == "not_ready":
+        # A planner alone never reports on v2x/status (no world ticks): the launcher stops it
+        # after ready_timeout_s and exits 1 naming it. A mistyped key: exit 2, nothing started.
+        planner = {"name": "lonely", "role": "planner", "bus": "cyclone",
+                   "config": str(deployments / "default" / "planner_cav1.yaml")}
+        good = tmp / "lonely.yaml"
+        good.write_text(yaml.safe_dump({"loopback": True, "domain": DOMAIN, "ready_timeout_s": 3,
+                                        "processes": [planner]}))
+        launch = Launch(good, summary)
+        code = launch.wait(60)
+        if code != 1 or launch.wait_line(r"not ready within ready_timeout_s = 3 s: lonely$", 0) is None:
+            problems.append(f"not-ready run: exit {code}, expected 1 naming 'lonely':\n{launch.launcher_log()}")
+        s = json.loads(summary.read_text())
+        if s["ready"] or s["processes"][0]["exit_code"] != 0:
+            problems.append(f"not-ready summary: {s}")
+        bad = tmp / "bad.yaml"
+        bad.write_text(yaml.safe_dump({"processes": [dict(planner, restrat="never")]}))
+        r = subprocess.run([cooperrisk, "launch", str(bad)], capture_output=True, text=True, timeout=30)
+        if r.returncode != 2 or "did you mean 'restart'" not in r.stderr or "started" in r.stderr:
+            problems.append(f"bad file: exit {r.returncode}, expected 2 naming the key: {r.stderr!r}")
     else:
         sys.exit(f"unknown mode {mode}")
     print(f"{mode}: {time.monotonic() - t_start:.1f} s wall")
