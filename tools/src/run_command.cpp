@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "cooperrisk/core/config.hpp"
+#include "cooperrisk/core/enum_name.hpp"
 #include "cooperrisk/eval/recorded_run.hpp"
 #include "cooperrisk/eval/recorder.hpp"
 #include "cooperrisk/eval/run_config.hpp"
@@ -41,14 +42,6 @@ struct RunOptions {
   bool json = false;
 };
 
-template <class E>
-std::string name_of(E value) {
-  for (const auto& [v, name] : enum_names(value)) {
-    if (v == value) return std::string(name);
-  }
-  return "?";
-}
-
 // The progress bar follows the world's clock (one tick per 0.1 s of simulated time).
 struct ClockProgress {
   ProgressBar bar{1};
@@ -64,12 +57,12 @@ nlohmann::json run_config_summary(const eval::RunConfig& c, const std::string& s
           {"scenario_file", c.scenario},
           {"seed", c.seed ? nlohmann::json(*c.seed) : nlohmann::json(nullptr)},
           {"duration_s", c.duration_s},
-          {"perception", name_of(c.perception)},
+          {"perception", std::string(enum_name(c.perception))},
           {"predictor", c.predictor},
-          {"detector", name_of(c.detector)},
+          {"detector", std::string(enum_name(c.detector))},
           {"planning", c.planning},
           {"closed_loop", c.closed_loop},
-          {"bus", name_of(c.bus)},
+          {"bus", std::string(enum_name(c.bus))},
           {"link",
            {{"latency_fixed_s", c.link.latency_fixed_s},
             {"drop_probability", c.link.drop_probability},
@@ -88,8 +81,11 @@ RunOutcome execute_run(const eval::RunConfig& config, const std::string& record_
                                     kDefaultScenarioYaml, "embedded crossroad_signal.yaml")
                               : config::load_file<sim::ScenarioConfig>(config.scenario);
   eval::PlanningSettings settings = eval::planning_settings(config, scenario, dds_domain);
-  eval::RunLabels labels{
-      settings.pipeline.scenario.name, name_of(config.perception), config.predictor, {}, 0.0};
+  eval::RunLabels labels{settings.pipeline.scenario.name,
+                         std::string(enum_name(config.perception)),
+                         config.predictor,
+                         {},
+                         0.0};
   for (const eval::PlannerVariant& v : settings.variants) labels.variants.push_back(v.name);
   const nlohmann::json summary = run_config_summary(config, labels.scenario);
 

@@ -8,17 +8,10 @@
 #include <stdexcept>
 
 #include "cooperrisk/core/config.hpp"
+#include "cooperrisk/core/enum_name.hpp"
 
 namespace cooperrisk::eval {
 namespace {
-
-template <class E>
-std::string name_of(E value) {
-  for (const auto& [v, name] : enum_names(value)) {
-    if (v == value) return std::string(name);
-  }
-  return "?";
-}
 
 std::string level_text(double level) {
   char b[32];
@@ -89,7 +82,7 @@ std::vector<SweepRun> expand_sweep(const SweepConfig& sweep, const RunConfig& ba
       c.predictor = predictor;
       c.planning = true;
       SweepRun r;
-      r.id = "table1_" + name_of(mode) + "_" + predictor;
+      r.id = "table1_" + std::string(enum_name(mode)) + "_" + predictor;
       r.study = "table1";
       r.config = checked(c, "table1 (" + predictor + ")");
       r.config.name = r.id;
@@ -157,7 +150,8 @@ std::string table1_csv(const std::vector<SweepOutcome>& outcomes) {
   o << ",status\n";
   for (const SweepOutcome& out : outcomes) {
     if (out.run == nullptr || out.run->study != "table1") continue;
-    o << name_of(out.run->config.perception) << "," << csv_field(out.run->config.predictor);
+    o << std::string(enum_name(out.run->config.perception)) << ","
+      << csv_field(out.run->config.predictor);
     for (const char* k : kKeys) o << "," << csv_field(key_of(out, k));
     o << "," << csv_field(status_of(out)) << "\n";
   }
@@ -177,7 +171,8 @@ std::string table1_markdown(const std::vector<SweepOutcome>& outcomes) {
        "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const SweepOutcome& out : outcomes) {
     if (out.run == nullptr || out.run->study != "table1") continue;
-    o << "| " << name_of(out.run->config.perception) << " | " << out.run->config.predictor;
+    o << "| " << std::string(enum_name(out.run->config.perception)) << " | "
+      << out.run->config.predictor;
     if (!out.error.empty()) {
       o << " | failed: " << out.error << " | | | | | | |\n";
       continue;
