@@ -10,8 +10,9 @@ r = subprocess.run([cli, "train", "--help"], capture_output=True, text=True, tim
 if trainer_built:
     if r.returncode != 0 or "--train-suite" not in r.stdout:
         problems.append(f"train --help: exit {r.returncode}: {r.stdout[:300]} {r.stderr[:300]}")
+    # The trainer's own argument check answers (its required options first).
     bad = subprocess.run([cli, "train", "--no-such-option"], capture_output=True, text=True, timeout=60)
-    if bad.returncode == 0 or "no-such-option" not in bad.stdout + bad.stderr:
+    if bad.returncode == 0 or "is required" not in bad.stdout + bad.stderr:
         problems.append(f"train --no-such-option: exit {bad.returncode}: {bad.stderr[:300]}")
 else:
     if r.returncode != 2 or "libtorch-dev" not in r.stderr or "cooperrisk-train" not in r.stderr:

@@ -35,6 +35,21 @@ int run_watch(const WatchOptions& o) {
   std::int64_t first_tick = -1;
   std::size_t last_objects = 0;
   std::uint64_t last_frame = 0;
+  std::int64_t last_sim_time_ns = 0;
+  // A tick is reported once both its clock and its ground truth are in: DDS orders
+  // samples per topic only, and the world's resend repeats only the last tick, so a
+  // report on the clock alone could let the world move on past a truth still lost.
+  const auto report = [&](std::uint64_t tick) {
+    if (o.report_as.empty() || received == 0 || truths == 0 || last_tick != tick ||
+        last_frame != tick)
+      return;
+    msg::Status s;
+    s.node_name = o.report_as;
+    s.stamp_ns = last_sim_time_ns;
+    s.health = msg::Health::kOk;
+    s.counters.push_back({"tick", tick});
+    status.publish(s);
+  };
   auto clock_sub = bus->subscribe<msg::Clock>(
       "v2x/clock", bus::QoS::reliable(100), [&](const msg::Clock& c, const bus::SampleInfo&) {
         const bool repeat = received > 0 && c.tick == last_tick;  // the world re-sent a tick
@@ -42,27 +57,25 @@ int run_watch(const WatchOptions& o) {
           if (first_tick < 0) first_tick = static_cast<std::int64_t>(c.tick);
           if (received > 0 && c.tick != last_tick + 1) ++out_of_order;
           last_tick = c.tick;
+          last_sim_time_ns = c.sim_time_ns;
           ++received;
         }
-        if (!o.report_as.empty()) {
-          msg::Status s;
-          s.node_name = o.report_as;
-          s.stamp_ns = c.sim_time_ns;
-          s.health = msg::Health::kOk;
-          s.counters.push_back({"tick", c.tick});
-          status.publish(s);
-        }
+        report(c.tick);
       });
   auto truth_sub = bus->subscribe<msg::GroundTruth>(
       "v2x/ground_truth", bus::QoS::reliable(100),
       [&](const msg::GroundTruth& g, const bus::SampleInfo&) {
-        if (truths > 0 && g.frame == last_frame) return;  // a re-sent tick
+        if (truths > 0 && g.frame == last_frame) {  // a re-sent tick
+          report(g.frame);
+          return;
+        }
         last_frame = g.frame;
         ++truths;
         last_objects = g.objects.size();
         if (!o.json)
           std::cout << "t=" << static_cast<double>(g.stamp_ns) * 1e-9 << " s  frame " << g.frame
                     << "  " << g.objects.size() << " objects\n";
+        report(g.frame);
       });
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(o.timeout_s);
