@@ -110,7 +110,9 @@ TEST_P(ShippedLearned, MultiModalModelsKeepDistinctModes) {
       }
     }
   }
-  if (r.set.objects[0].modes.size() > 1) EXPECT_GT(widest, 1.0) << GetParam();
+  if (r.set.objects[0].modes.size() > 1) {
+    EXPECT_GT(widest, 1.0) << GetParam();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Registered, ShippedLearned,

@@ -7,26 +7,12 @@
 namespace cooperrisk::prediction {
 namespace learned {
 
-namespace {
-
-int metadata_int(const TensorFile& file, std::string_view key) {
-  const std::string& text = file.require_metadata(key);
-  try {
-    return std::stoi(text);
-  } catch (const std::exception&) {
-    throw SafetensorsError(file.path() + ": metadata \"" + std::string(key) + "\" = \"" + text +
-                           "\", expected an integer");
-  }
-}
-
-}  // namespace
-
 LstmNet LstmNet::load(const TensorFile& file) {
   if (const std::string& model = file.require_metadata("model"); model != "lstm") {
     throw SafetensorsError(file.path() + ": model \"" + model + "\", expected \"lstm\"");
   }
   LstmNet net;
-  const int h = net.hidden_ = metadata_int(file, "hidden");
+  const int h = net.hidden_ = file.require_metadata_int("hidden");
   net.embed_ = Linear::load(file, "embed", kStepFeatures, h);
   net.encoder_ = LstmLayer::load(file, "encoder", h, h);
   net.decoder_ = LstmLayer::load(file, "decoder", h, h);

@@ -108,6 +108,17 @@ const std::string& TensorFile::require_metadata(std::string_view key) const {
   return it->second;
 }
 
+int TensorFile::require_metadata_int(std::string_view key) const {
+  const std::string& text = require_metadata(key);
+  try {
+    std::size_t used = 0;
+    const int value = std::stoi(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception&) {
+  }
+  fail(path_, "metadata \"" + std::string(key) + "\" = \"" + text + "\", expected an integer");
+}
+
 TensorFile read_safetensors(const std::string& path) {
   const std::string bytes = read_whole(path);
   if (bytes.size() < 8) {

@@ -10,16 +10,6 @@ namespace cooperrisk::prediction {
 namespace learned {
 namespace {
 
-int metadata_int(const TensorFile& file, std::string_view key) {
-  const std::string& text = file.require_metadata(key);
-  try {
-    return std::stoi(text);
-  } catch (const std::exception&) {
-    throw SafetensorsError(file.path() + ": metadata \"" + std::string(key) + "\" = \"" + text +
-                           "\", expected an integer");
-  }
-}
-
 // Max over the rows of `x` whose `valid` flag is set (the current state always is).
 RowVector masked_max(const Matrix& x, const float* valid_flags, int rows) {
   RowVector m = RowVector::Constant(x.cols(), -std::numeric_limits<float>::infinity());
@@ -48,11 +38,11 @@ TransformerNet TransformerNet::load(const TensorFile& f, std::string_view expect
   }
   TransformerNet n;
   n.joint_ = model == "cooperrisk";
-  const int d = n.hidden_ = metadata_int(f, "hidden");
-  n.heads_ = metadata_int(f, "heads");
-  n.modes_ = metadata_int(f, "modes");
-  const int enc_layers = metadata_int(f, "encoder_layers");
-  const int dec_layers = metadata_int(f, "decoder_layers");
+  const int d = n.hidden_ = f.require_metadata_int("hidden");
+  n.heads_ = f.require_metadata_int("heads");
+  n.modes_ = f.require_metadata_int("modes");
+  const int enc_layers = f.require_metadata_int("encoder_layers");
+  const int dec_layers = f.require_metadata_int("decoder_layers");
   if (d < 1 || n.heads_ < 1 || d % n.heads_ != 0 || n.modes_ < 1 || enc_layers < 0 ||
       dec_layers < 1) {
     throw SafetensorsError(f.path() + ": inconsistent sizes in the metadata");

@@ -58,6 +58,9 @@ class TensorFile {
                                       const std::vector<std::int64_t>& shape) const;
   /// The metadata value of `key`; SafetensorsError naming the file when absent.
   [[nodiscard]] const std::string& require_metadata(std::string_view key) const;
+  /// The metadata value of `key` as an integer; SafetensorsError naming the file, the key
+  /// and the text when absent or not an integer.
+  [[nodiscard]] int require_metadata_int(std::string_view key) const;
 
  private:
   std::string path_;
