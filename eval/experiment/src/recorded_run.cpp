@@ -82,10 +82,7 @@ RecordedRun rebuild_run(std::vector<RecordedMessage> messages,
       plans[variant][plan->ego_id].push_back(std::move(*plan));
     } else if (auto* st = std::get_if<msg::Status>(&m.message); st && topic == "v2x/status") {
       for (const msg::StageLatency& l : st->latencies) {
-        StageLatencyStats& s = r.stage_latencies[l.stage];
-        ++s.samples;
-        s.mean_s += (l.latency_s - s.mean_s) / static_cast<double>(s.samples);
-        s.max_s = std::max(s.max_s, l.latency_s);
+        r.stage_latencies[l.stage].add(l.latency_s);
       }
     }
   }

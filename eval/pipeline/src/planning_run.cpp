@@ -137,16 +137,13 @@ PlanningResult run_planning(const PlanningSettings& settings) {
           if (kept == result.snapshot_maps.end() || kept->second.stamp_ns <= m.stamp_ns)
             result.snapshot_maps[m.ego_id] = m;
         });
-    stage->status_sub = bus.subscribe<msg::Status>(
-        "v2x/status", bus::QoS::reliable(100),
-        [&result](const msg::Status& st, const bus::SampleInfo&) {
-          for (const msg::StageLatency& l : st.latencies) {
-            StageLatencyStats& s = result.stage_latencies[l.stage];
-            ++s.samples;
-            s.mean_s += (l.latency_s - s.mean_s) / static_cast<double>(s.samples);
-            s.max_s = std::max(s.max_s, l.latency_s);
-          }
-        });
+    stage->status_sub =
+        bus.subscribe<msg::Status>("v2x/status", bus::QoS::reliable(100),
+                                   [&result](const msg::Status& st, const bus::SampleInfo&) {
+                                     for (const msg::StageLatency& l : st.latencies) {
+                                       result.stage_latencies[l.stage].add(l.latency_s);
+                                     }
+                                   });
     stage->truth_sub = bus.subscribe<msg::GroundTruth>(
         "v2x/ground_truth", bus::QoS::reliable(10),
         [&result](const msg::GroundTruth& g, const bus::SampleInfo&) {

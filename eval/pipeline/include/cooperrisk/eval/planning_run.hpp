@@ -18,6 +18,7 @@
 // PredictionSet the risk service published (per CAV, tick order) and, per CAV, one risk
 // map (the last one stamped at or before `snapshot_time_s`).
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <memory>
@@ -73,6 +74,12 @@ struct StageLatencyStats {
   std::size_t samples = 0;
   double mean_s = 0.0;
   double max_s = 0.0;
+  /// Counts one report (running mean, so the order of reports matters only to rounding).
+  void add(double latency_s) {
+    ++samples;
+    mean_s += (latency_s - mean_s) / static_cast<double>(samples);
+    max_s = std::max(max_s, latency_s);
+  }
 };
 
 /// One colliding plan: whose, when, how far ahead, with what.
