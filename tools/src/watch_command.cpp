@@ -79,11 +79,13 @@ int run_watch(const WatchOptions& o) {
       });
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(o.timeout_s);
-  while (std::chrono::steady_clock::now() < deadline && (o.ticks == 0 || received < o.ticks))
-    bus->spin_once(10ms);
+  // Done once every tick's clock and ground truth are in: the last truth may arrive
+  // after the last clock.
+  const auto done = [&] { return o.ticks != 0 && received >= o.ticks && truths >= o.ticks; };
+  while (std::chrono::steady_clock::now() < deadline && !done()) bus->spin_once(10ms);
   // Let the last report reach the world before the participant goes away.
   status.wait_for_acknowledgments(2s);
-  const bool complete = o.ticks == 0 || received >= o.ticks;
+  const bool complete = o.ticks == 0 || done();
   if (o.json) {
     nlohmann::json j{{"ticks_received", received},
                      {"first_tick", first_tick},
@@ -95,7 +97,8 @@ int run_watch(const WatchOptions& o) {
     std::cout << j.dump() << "\n";
   }
   if (!complete) {
-    std::cerr << "cooperrisk watch: received " << received << " of " << o.ticks << " ticks within "
+    std::cerr << "cooperrisk watch: received " << received << " clocks and " << truths << " ground truths of "
+              << o.ticks << " ticks within "
               << o.timeout_s << " s\n";
     return 1;
   }
