@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
       bus->spin_once(std::chrono::milliseconds(10));
       node.poll();
     }
+    node.flush(cli::kExitFlushTimeout);
     const planner::PlannerNodeCounters& c = node.counters();
     const double plans = c.plans > 0 ? static_cast<double>(c.plans) : 1.0;
     std::cout << nlohmann::ordered_json{{"node", config.node_name},
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
                                         {"inputs_rejected", c.inputs_rejected},
                                         {"ego_missing", c.ego_missing},
                                         {"wait_timeouts", c.wait_timeouts},
+                                        {"input_wait_timeouts", c.input_wait_timeouts},
                                         {"solve_ms_mean", 1e3 * c.solve_s_sum / plans},
                                         {"solve_ms_max", 1e3 * c.solve_s_max}}
                      .dump()

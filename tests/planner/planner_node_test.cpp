@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -240,6 +241,48 @@ TEST_F(PlannerNodeFixture, LockStepWaitsForTheRiskNodesReport) {
   EXPECT_EQ(statuses.size(), 2u);
 }
 
+// Over DDS the risk node's report can arrive before the map it announces: with
+// await_input_s the tick waits for its own map and plans over it (no fallback); when the
+// map never comes, the tick is planned as a fallback once await_input_s has passed.
+TEST_F(PlannerNodeFixture, LockStepAwaitsTheTicksOwnMapAfterTheReport) {
+  config.wait_for = {"risk"};
+  config.await_input_s = 0.05;
+  make_node();
+  const auto report = [&](std::uint64_t tick) {
+    msg::Status risk;
+    risk.node_name = "risk";
+    sim::report_tick(risk, tick);
+    status_pub.publish(risk);
+  };
+  truth_pub.publish(truth_at(0, 0.0, 10.0));
+  report(0);
+  drain();
+  node->poll();
+  EXPECT_TRUE(plans.empty()) << "planned before its map arrived";
+  map_pub.publish(map_at(0, 0.0));
+  drain();
+  ASSERT_EQ(plans.size(), 1u);
+  EXPECT_EQ(plans[0].status, msg::PlanStatus::kOk);
+
+  // Tick 1: the report comes, its map never does; tick 0's map is still fresh enough
+  // for an OK plan, but only after the wait, which is counted.
+  truth_pub.publish(truth_at(1, 1.0, 10.0));
+  report(1);
+  drain();
+  node->poll();
+  EXPECT_EQ(plans.size(), 1u);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (plans.size() < 2 && std::chrono::steady_clock::now() < deadline) {
+    node->poll();
+    drain();
+  }
+  ASSERT_EQ(plans.size(), 2u);
+  EXPECT_EQ(plans[1].status, msg::PlanStatus::kOk);
+  EXPECT_EQ(node->counters().input_wait_timeouts, 1u);
+  EXPECT_EQ(node->counters().wait_timeouts, 0u);
+  EXPECT_EQ(counter(statuses.back(), "input_wait_timeouts"), 1u);
+}
+
 TEST_F(PlannerNodeFixture, AMissingEgoIsCountedAndNothingIsPublished) {
   make_node();
   msg::GroundTruth g = truth_at(0, 0.0, 5.0);
@@ -259,6 +302,9 @@ TEST(PlannerNodeConfig, BadValuesAreRejectedWithTheKey) {
   config.max_input_age_s = -1;
   EXPECT_NE(validate(config)->find("max_input_age_s"), std::string::npos);
   config.max_input_age_s = 1;
+  config.await_input_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(validate(config)->find("await_input_s"), std::string::npos);
+  config.await_input_s = 0;
   config.mpc.dt_s = 0;
   EXPECT_NE(validate(config)->find("mpc.dt_s"), std::string::npos);
 }

@@ -8,6 +8,14 @@
 #include "cooperrisk/prediction/registry.hpp"
 
 namespace cooperrisk::eval {
+namespace {
+
+/// Over DDS a planner's tick waits this long for its own risk map once the risk
+/// service's report is in (planner_node.hpp, await_input_s): a report is small and can
+/// overtake the map it announces, which is fragmented [s, wall].
+constexpr double kDdsAwaitInputS = 2.0;
+
+}  // namespace
 
 void validate(const RunConfig& c) {
   if (!(c.duration_s > 0.0 && c.duration_s <= 3600.0))
@@ -56,6 +64,7 @@ PlanningSettings planning_settings(const RunConfig& c, sim::ScenarioConfig scena
   s.predictor = c.predictor;
   s.risk = c.risk;
   s.planner.mpc = c.mpc;
+  if (c.bus != bus::BusKind::kInProcess) s.planner.await_input_s = kDdsAwaitInputS;
   s.collision = c.collision;
   if (!c.planning) s.variants.clear();
   return s;

@@ -54,6 +54,9 @@ std::optional<std::string> validate(const PlannerNodeConfig& config) {
   if (auto e = positive("fallback_decel_mps2", config.fallback_decel_mps2)) return e;
   if (auto e = positive("route_distance_m", config.route_distance_m)) return e;
   if (auto e = positive("wait_timeout_s", config.wait_timeout_s)) return e;
+  if (!(config.await_input_s >= 0.0 && std::isfinite(config.await_input_s)))
+    return "await_input_s = " + std::to_string(config.await_input_s) +
+           ", expected a finite number >= 0";
   if (const std::string e = validate(config.mpc); !e.empty()) return "mpc." + e;
   if (auto e = risk::validate(config.risk)) return e;  // "risk.<key> ..."
   return std::nullopt;
@@ -110,6 +113,7 @@ void PlannerNode::on_map(const msg::RiskMap& map) {
     note_problem(e.what());
   }
   input_ = std::move(input);
+  report_if_ready();
 }
 
 void PlannerNode::on_predictions(const msg::PredictionSet& set) {
@@ -128,6 +132,11 @@ void PlannerNode::on_predictions(const msg::PredictionSet& set) {
     note_problem(e.what());
   }
   input_ = std::move(input);
+  report_if_ready();
+}
+
+bool PlannerNode::has_input_of(std::int64_t stamp_ns) const {
+  return input_ && input_->stamp_ns >= stamp_ns;
 }
 
 std::optional<msg::Plan> PlannerNode::plan_tick(const msg::GroundTruth& truth) {
@@ -257,13 +266,24 @@ void PlannerNode::report_if_ready() {
     const auto it = awaited_.find(name);
     if (it == awaited_.end() || it->second < pending_->truth.frame) return;
   }
+  if (!config_.wait_for.empty() && config_.await_input_s > 0.0 &&
+      !has_input_of(pending_->truth.stamp_ns)) {
+    if (!pending_->reports_in) pending_->reports_in = std::chrono::steady_clock::now();
+    return;  // poll() plans it when the input does not come in time
+  }
   const msg::GroundTruth truth = std::move(pending_->truth);
   finish(truth);
 }
 
 void PlannerNode::poll() {
-  if (!pending_ || seconds_since(pending_->since) < config_.wait_timeout_s) return;
-  ++counters_.wait_timeouts;
+  if (!pending_) return;
+  if (pending_->reports_in) {
+    if (seconds_since(*pending_->reports_in) < config_.await_input_s) return;
+    ++counters_.input_wait_timeouts;
+  } else {
+    if (seconds_since(pending_->since) < config_.wait_timeout_s) return;
+    ++counters_.wait_timeouts;
+  }
   const msg::GroundTruth truth = std::move(pending_->truth);
   finish(truth);
 }
@@ -295,6 +315,7 @@ void PlannerNode::publish_status(std::int64_t stamp_ns, std::uint64_t tick) {
                 {"ego_missing", c.ego_missing},
                 {"no_route", c.no_route},
                 {"wait_timeouts", c.wait_timeouts},
+                {"input_wait_timeouts", c.input_wait_timeouts},
                 {"iterations", c.iterations}};
   s.counters.push_back({"bus_rejected." + config_.risk_map_topic, map_sub_.status().rejected});
   s.counters.push_back(

@@ -24,7 +24,11 @@
 //
 // Ticks (lock-step): with `wait_for` listing the risk node(s), tick k is planned once each
 // has reported tick k (their input for k has then been published) or wait_timeout_s
-// passed (counted); without, as soon as its ground truth arrives.
+// passed (counted); without, as soon as its ground truth arrives. Over DDS a report can
+// overtake the input it announces (samples are ordered per topic only): with
+// await_input_s > 0 the tick then also waits up to that long for the ego's input stamped
+// with the tick (counted in input_wait_timeouts when it does not come). In one process the
+// input is delivered before the report, so the default 0 waits for nothing.
 // Threading: one thread spins the bus and calls poll(); callbacks do the work.
 
 #include <array>
@@ -39,6 +43,7 @@
 #include <utility>
 #include <vector>
 
+#include "cooperrisk/bus/acknowledgments.hpp"
 #include "cooperrisk/bus/bus.hpp"
 #include "cooperrisk/map/lane_graph.hpp"
 #include "cooperrisk/msg/messages.hpp"
@@ -79,6 +84,8 @@ struct PlannerNodeConfig {
   double route_distance_m = 120.0;
   std::vector<std::string> wait_for;
   double wait_timeout_s = 10.0;
+  /// Lock-step over DDS: after the reports, wait this long for the tick's own input [s, wall].
+  double await_input_s = 0.0;
   std::string risk_map_topic = "v2x/risk_map";
   std::string predictions_topic = "v2x/predictions";
   std::string plan_topic = "v2x/plan";
@@ -99,6 +106,8 @@ struct PlannerNodeConfig {
     v("route_distance_m", route_distance_m, "route candidates' length ahead [m]");
     v("wait_for", wait_for, "risk nodes whose tick reports each tick waits for (lock-step)");
     v("wait_timeout_s", wait_timeout_s, "wall-clock wait for them [s]");
+    v("await_input_s", await_input_s,
+      "then wait this long for the tick's own risk input (DDS; 0 = not) [s]");
     v("risk_map_topic", risk_map_topic, "input: RiskMap per ego");
     v("predictions_topic", predictions_topic, "input: PredictionSet per ego (analytic)");
     v("plan_topic", plan_topic, "output: Plan per ego");
@@ -120,6 +129,7 @@ struct PlannerNodeCounters {
   std::uint64_t ego_missing = 0;       ///< ticks without the ego in the ground truth
   std::uint64_t no_route = 0;          ///< ticks planned on the straight fallback path
   std::uint64_t wait_timeouts = 0;
+  std::uint64_t input_wait_timeouts = 0;  ///< ticks planned without their own input
   std::uint64_t iterations = 0;  ///< gradient iterations, all routes
   double solve_s_sum = 0.0;
   double solve_s_max = 0.0;
@@ -146,12 +156,21 @@ class PlannerNode {
   [[nodiscard]] std::optional<std::uint64_t> last_tick() const { return last_tick_; }
   [[nodiscard]] const PlannerNodeConfig& config() const { return config_; }
 
+  /// Waits until every reliable subscriber acknowledged what the node published (its last
+  /// outputs and tick report), at most `timeout`; call before the process exits.
+  bool flush(std::chrono::nanoseconds timeout) {
+    return bus::wait_for_acknowledgments(timeout, plan_pub_, status_pub_);
+  }
+
  private:
   struct Input;
   struct Pending {
     msg::GroundTruth truth;
     std::chrono::steady_clock::time_point since;
+    /// When every awaited report was in (then the tick waits for its own input).
+    std::optional<std::chrono::steady_clock::time_point> reports_in;
   };
+  [[nodiscard]] bool has_input_of(std::int64_t stamp_ns) const;
   void on_map(const msg::RiskMap& map);
   void on_predictions(const msg::PredictionSet& set);
   void note_problem(std::string problem);
