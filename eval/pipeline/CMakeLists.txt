@@ -14,5 +14,6 @@ add_library(cooperrisk_planning_run STATIC src/planning_run.cpp src/fused_predic
 target_include_directories(cooperrisk_planning_run PUBLIC include)
 target_link_libraries(cooperrisk_planning_run
   PUBLIC cooperrisk_perception_pipeline cooperrisk_planner_node cooperrisk_metrics
-  PRIVATE cooperrisk_risk_node cooperrisk_prediction_registry cooperrisk_planner_scenario
+         cooperrisk_risk_node  # planning_node_configs(): RiskNodeConfig
+  PRIVATE cooperrisk_prediction_registry cooperrisk_planner_scenario
           cooperrisk_core cooperrisk_warnings)

@@ -72,22 +72,32 @@ nlohmann::json run_config_summary(const eval::RunConfig& c, const std::string& s
           {"snapshot_time_s", c.snapshot_time_s}};
 }
 
-RunOutcome execute_run(const eval::RunConfig& config, const std::string& record_path,
-                       bool overwrite_recording, bool progress, std::uint32_t dds_domain) {
-  if (config.bus != bus::BusKind::kInProcess && record_path.empty())
-    throw std::invalid_argument("a run over DDS is scored from its recording: give a path");
+RunSetup prepare_run(const eval::RunConfig& config, std::uint32_t dds_domain) {
   const sim::ScenarioConfig scenario =
       config.scenario.empty() ? config::load_string<sim::ScenarioConfig>(
                                     kDefaultScenarioYaml, "embedded crossroad_signal.yaml")
                               : config::load_file<sim::ScenarioConfig>(config.scenario);
-  eval::PlanningSettings settings = eval::planning_settings(config, scenario, dds_domain);
-  eval::RunLabels labels{settings.pipeline.scenario.name,
-                         std::string(enum_name(config.perception)),
-                         config.predictor,
-                         {},
-                         0.0};
-  for (const eval::PlannerVariant& v : settings.variants) labels.variants.push_back(v.name);
-  const nlohmann::json summary = run_config_summary(config, labels.scenario);
+  RunSetup setup;
+  setup.settings = eval::planning_settings(config, scenario, dds_domain);
+  setup.labels = {setup.settings.pipeline.scenario.name,
+                  std::string(enum_name(config.perception)),
+                  config.predictor,
+                  {},
+                  0.0};
+  for (const eval::PlannerVariant& v : setup.settings.variants)
+    setup.labels.variants.push_back(v.name);
+  setup.summary = run_config_summary(config, setup.labels.scenario);
+  return setup;
+}
+
+RunOutcome execute_run(const eval::RunConfig& config, const std::string& record_path,
+                       bool overwrite_recording, bool progress, std::uint32_t dds_domain) {
+  if (config.bus != bus::BusKind::kInProcess && record_path.empty())
+    throw std::invalid_argument("a run over DDS is scored from its recording: give a path");
+  RunSetup setup = prepare_run(config, dds_domain);
+  eval::PlanningSettings& settings = setup.settings;
+  eval::RunLabels& labels = setup.labels;
+  const nlohmann::json& summary = setup.summary;
 
   SystemClock wall_clock;
   std::unique_ptr<eval::RecordingWriter> writer;

@@ -19,6 +19,17 @@ struct RunOutcome {
 [[nodiscard]] nlohmann::json run_config_summary(const eval::RunConfig& config,
                                                 const std::string& scenario_name);
 
+/// What a run of `config` is before it runs: its planning settings (scenario loaded, or
+/// the embedded default when config.scenario is empty; the seed applied; a DDS bus on
+/// `dds_domain`), its labels and the summary of its config. Shared by `cooperrisk run`
+/// and `cooperrisk deploy`, so that a deployment runs exactly the nodes a run runs.
+struct RunSetup {
+  eval::PlanningSettings settings;
+  eval::RunLabels labels;
+  nlohmann::json summary;  ///< run_config_summary()
+};
+[[nodiscard]] RunSetup prepare_run(const eval::RunConfig& config, std::uint32_t dds_domain);
+
 /// Runs `config` (its scenario file, or the embedded default when empty); records every
 /// topic into `record_path` when not empty (required over DDS: the run is scored from
 /// it); a progress bar on stderr when `progress`; a DDS bus uses `dds_domain`.

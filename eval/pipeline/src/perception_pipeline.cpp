@@ -66,6 +66,32 @@ void run_over_dds(bus::Bus& bus, sim::WorldNode& world, int ticks, double drain_
 
 }  // namespace
 
+PipelineNodeConfigs pipeline_node_configs(const PipelineSettings& settings,
+                                          const sim::ScenarioConfig& scenario) {
+  std::string error;
+  const auto site = sim::scenario_site(scenario, &error);
+  if (!site) throw std::runtime_error(error);
+  PipelineNodeConfigs nodes;
+  std::vector<std::string> agent_ids;
+  for (const sim::AgentState& a : site->agents) {
+    agents::AgentNodeConfig c;
+    c.agent_id = a.agent_id;
+    c.scenario = settings.scenario_file;
+    c.detector = settings.detector;
+    c.link = settings.link;
+    nodes.agents.push_back(std::move(c));
+    agent_ids.push_back(a.agent_id);
+  }
+  nodes.world.lock_step_nodes = agent_ids;
+  nodes.world.closed_loop = settings.closed_loop;
+  for (FusionNodeConfig f : settings.fusions) {
+    f.wait_for = agent_ids;
+    nodes.world.lock_step_nodes.push_back(f.node_name);
+    nodes.fusions.push_back(std::move(f));
+  }
+  return nodes;
+}
+
 PipelineResult run_pipeline(const PipelineSettings& settings) {
   PipelineResult result;
   const sim::ScenarioConfig scenario =
@@ -75,8 +101,7 @@ PipelineResult run_pipeline(const PipelineSettings& settings) {
   std::string error;
   std::unique_ptr<sim::WorldSource> world = sim::make_generated_world(scenario, &error);
   if (!world) throw std::runtime_error(error);
-  const auto site = sim::scenario_site(scenario, &error);
-  if (!site) throw std::runtime_error(error);
+  const PipelineNodeConfigs nodes = pipeline_node_configs(settings, scenario);
 
   SystemClock clock;
   const std::unique_ptr<bus::Bus> owned_bus =
@@ -86,24 +111,14 @@ PipelineResult run_pipeline(const PipelineSettings& settings) {
   bus::Bus& bus = *owned_bus;
   auto* const inproc = dynamic_cast<bus::InProcessBus*>(&bus);
   std::vector<std::unique_ptr<agents::AgentNode>> agent_nodes;
-  for (const sim::AgentState& a : site->agents) {
-    agents::AgentNodeConfig c;
-    c.agent_id = a.agent_id;
-    c.scenario = settings.scenario_file;
-    c.detector = settings.detector;
-    c.link = settings.link;
+  for (const agents::AgentNodeConfig& c : nodes.agents) {
     agent_nodes.push_back(std::make_unique<agents::AgentNode>(bus, c, scenario));
-    result.agent_ids.push_back(a.agent_id);
+    result.agent_ids.push_back(c.agent_id);
   }
   std::vector<std::unique_ptr<FusionNode>> fusion_nodes;
-  sim::WorldNodeConfig world_config;
-  world_config.lock_step_nodes = result.agent_ids;
-  world_config.closed_loop = settings.closed_loop;
-  for (FusionNodeConfig f : settings.fusions) {
-    f.wait_for = result.agent_ids;
-    world_config.lock_step_nodes.push_back(f.node_name);
+  sim::WorldNodeConfig world_config = nodes.world;
+  for (const FusionNodeConfig& f : nodes.fusions)
     fusion_nodes.push_back(std::make_unique<FusionNode>(bus, f));
-  }
   AddedNodes added = settings.add_nodes ? settings.add_nodes(bus, *world) : AddedNodes{};
   for (const std::string& name : added.lock_step_names)
     world_config.lock_step_nodes.push_back(name);

@@ -7,7 +7,6 @@
 #include "cooperrisk/core/config.hpp"
 #include "cooperrisk/planner/scenario_route.hpp"
 #include "cooperrisk/prediction/registry.hpp"
-#include "cooperrisk/risk/risk_node.hpp"
 
 namespace cooperrisk::eval {
 namespace {
@@ -72,50 +71,71 @@ std::map<std::string, ClosedLoopMetrics> driven_metrics(const std::vector<msg::G
   return driven;
 }
 
-PlanningResult run_planning(const PlanningSettings& settings) {
+std::vector<std::string> scenario_cavs(const sim::ScenarioConfig& scenario) {
+  std::vector<std::string> cavs;
+  for (const sim::GeneratedAgentConfig& a : scenario.agents) {
+    if (a.kind == sim::AgentKind::kCav) cavs.push_back(a.id);
+  }
+  return cavs;
+}
+
+PlanningNodeConfigs planning_node_configs(const PlanningSettings& settings,
+                                          const std::vector<std::string>& cavs) {
+  PlanningNodeConfigs nodes;
+  nodes.risk.wait_for = {"fusion"};
+  nodes.risk.predictor = settings.predictor;
+  nodes.risk.risk = settings.risk;
+  for (std::size_t v = 0; v < settings.variants.size(); ++v) {
+    const PlannerVariant& variant = settings.variants[v];
+    for (const std::string& ego : cavs) {
+      planner::PlannerNodeConfig pc = settings.planner;
+      pc.ego_id = ego;
+      pc.node_name = "planner_" + variant.name + "_" + ego;
+      pc.plan_topic = variant_plan_topic(settings.variants, v);
+      pc.wait_for = {nodes.risk.node_name};
+      if (variant.risk_weight) pc.mpc.risk_weight = *variant.risk_weight;
+      pc.risk = settings.risk;
+      nodes.planners.push_back(std::move(pc));
+      nodes.planner_variants.push_back(variant.name);
+    }
+  }
+  return nodes;
+}
+
+PipelineSettings planning_pipeline(const PlanningSettings& settings) {
   PipelineSettings pipeline = settings.pipeline;
   FusionNodeConfig fusion;  // the default topics the risk node reads
   fusion.mode = settings.perception;
   pipeline.fusions = {fusion};
-  const sim::ScenarioConfig scenario =
-      pipeline.scenario_file.empty()
-          ? pipeline.scenario
-          : config::load_file<sim::ScenarioConfig>(pipeline.scenario_file);
-  pipeline.scenario = scenario;
+  if (!pipeline.scenario_file.empty())
+    pipeline.scenario = config::load_file<sim::ScenarioConfig>(pipeline.scenario_file);
+  return pipeline;
+}
+
+PlanningResult run_planning(const PlanningSettings& settings) {
+  PipelineSettings pipeline = planning_pipeline(settings);
+  const sim::ScenarioConfig& scenario = pipeline.scenario;
 
   PlanningResult result;
+  const std::vector<std::string> cavs = scenario_cavs(scenario);
   std::map<std::string, std::set<map::LaneId>> routes;  // per CAV: its scenario route
-  std::vector<std::string> cavs;
-  for (const sim::GeneratedAgentConfig& a : scenario.agents) {
-    if (a.kind != sim::AgentKind::kCav) continue;
-    cavs.push_back(a.id);
-    routes[a.id] = planner::scenario_route_lanes(scenario, a.id);
-  }
+  for (const std::string& cav : cavs) routes[cav] = planner::scenario_route_lanes(scenario, cav);
+  const PlanningNodeConfigs nodes = planning_node_configs(settings, cavs);
   pipeline.add_nodes = [&](bus::Bus& bus, const sim::WorldSource& world) {
     auto stage = std::make_shared<Stage>();
-    risk::RiskNodeConfig rc;
-    rc.wait_for = {"fusion"};
-    rc.predictor = settings.predictor;
-    rc.risk = settings.risk;
+    const risk::RiskNodeConfig& rc = nodes.risk;
     stage->risk = std::make_unique<risk::RiskNode>(
         bus, rc, prediction::make_predictor_from_file(settings.predictor, "", "predictor"),
         world.lane_graph());
     AddedNodes added{{rc.node_name}, stage};
+    for (const planner::PlannerNodeConfig& pc : nodes.planners) {
+      stage->planners.push_back(std::make_unique<planner::PlannerNode>(
+          bus, pc, world.lane_graph(), routes[pc.ego_id]));
+      added.lock_step_names.push_back(pc.node_name);
+    }
     for (std::size_t v = 0; v < settings.variants.size(); ++v) {
       const PlannerVariant& variant = settings.variants[v];
       const std::string topic = variant_plan_topic(settings.variants, v);
-      for (const std::string& ego : cavs) {
-        planner::PlannerNodeConfig pc = settings.planner;
-        pc.ego_id = ego;
-        pc.node_name = "planner_" + variant.name + "_" + ego;
-        pc.plan_topic = topic;
-        pc.wait_for = {rc.node_name};
-        if (variant.risk_weight) pc.mpc.risk_weight = *variant.risk_weight;
-        pc.risk = settings.risk;
-        stage->planners.push_back(
-            std::make_unique<planner::PlannerNode>(bus, pc, world.lane_graph(), routes[ego]));
-        added.lock_step_names.push_back(pc.node_name);
-      }
       stage->plan_subs.push_back(bus.subscribe<msg::Plan>(
           topic, bus::QoS::reliable(100),
           [&result, name = variant.name](const msg::Plan& p, const bus::SampleInfo&) {

@@ -92,6 +92,19 @@ struct ViewScore {
                                                           const msg::Pose3& ego_pose,
                                                           const EvaluationRange& range);
 
+/// The configs of the nodes run_pipeline() runs (and `cooperrisk deploy` writes for one
+/// process each): an agent per agent of the scenario's site (detector and link of the
+/// settings), the fusion nodes waiting for every agent, and the world in lock-step with
+/// all of them (closed_loop of the settings). Throws std::runtime_error for a scenario
+/// whose site cannot be built.
+struct PipelineNodeConfigs {
+  std::vector<agents::AgentNodeConfig> agents;
+  std::vector<FusionNodeConfig> fusions;
+  sim::WorldNodeConfig world;
+};
+[[nodiscard]] PipelineNodeConfigs pipeline_node_configs(const PipelineSettings& settings,
+                                                        const sim::ScenarioConfig& scenario);
+
 [[nodiscard]] PipelineResult run_pipeline(const PipelineSettings& settings);
 
 [[nodiscard]] ViewScore score_detections(const std::vector<ViewRecord>& ticks,

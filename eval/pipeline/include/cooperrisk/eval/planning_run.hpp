@@ -29,6 +29,7 @@
 #include "cooperrisk/eval/perception_pipeline.hpp"
 #include "cooperrisk/eval/planning_metrics.hpp"
 #include "cooperrisk/planner/planner_node.hpp"
+#include "cooperrisk/risk/risk_node.hpp"
 
 namespace cooperrisk::eval {
 
@@ -133,6 +134,25 @@ struct PlanningResult {
 /// by agent id in the first frame; an ego absent there is left out).
 [[nodiscard]] std::map<std::string, ClosedLoopMetrics> driven_metrics(
     const std::vector<msg::GroundTruth>& truth, const std::vector<std::string>& egos);
+
+/// The pipeline run_planning() runs: settings.pipeline with its scenario loaded (from
+/// scenario_file, if set) and one fusion node of mode `perception` on the default topics.
+[[nodiscard]] PipelineSettings planning_pipeline(const PlanningSettings& settings);
+
+/// The CAVs of `scenario`, in the order of its agents.
+[[nodiscard]] std::vector<std::string> scenario_cavs(const sim::ScenarioConfig& scenario);
+
+/// The configs of the nodes run_planning() adds to the pipeline (and `cooperrisk deploy`
+/// writes for one process each): the risk service (waiting for "fusion") and, per
+/// variant and CAV, a planner named planner_<variant>_<cav> on the variant's plan topic,
+/// waiting for the risk service.
+struct PlanningNodeConfigs {
+  risk::RiskNodeConfig risk;
+  std::vector<planner::PlannerNodeConfig> planners;  ///< variant-major, CAVs in order
+  std::vector<std::string> planner_variants;         ///< the variant of each planner
+};
+[[nodiscard]] PlanningNodeConfigs planning_node_configs(const PlanningSettings& settings,
+                                                        const std::vector<std::string>& cavs);
 
 /// Runs the scenario and scores every variant. Throws std::runtime_error for a scenario
 /// that cannot be built, std::invalid_argument for a bad planner config or predictor.
