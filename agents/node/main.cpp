@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
       bus->spin_once(wait);
       node.release_due();
     }
+    node.flush(cli::kExitFlushTimeout);
     const auto& c = node.counters();
     const auto& l = node.link_counters();
     std::cout << "{\"agent_id\": \"" << config.agent_id << "\", \"ticks\": " << c.ticks

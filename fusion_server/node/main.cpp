@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
       bus->spin_once(std::chrono::milliseconds(10));
       node->poll();
     }
+    node->flush(cli::kExitFlushTimeout);
     const fusion::FusionNodeCounters& c = node->counters();
     std::cout << "{\"node\": \"" << config.node_name << "\", \"ticks\": " << c.ticks
               << ", \"views\": " << c.views << ", \"frames_received\": " << c.frames_received

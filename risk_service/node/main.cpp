@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
       bus->spin_once(std::chrono::milliseconds(10));
       node.poll();
     }
+    node.flush(cli::kExitFlushTimeout);
     std::cout << summary(node, config.node_name).dump() << "\n";
     const bool complete =
         ticks == 0 || node.counters().ticks >= ticks || stop.signal_received() != 0;

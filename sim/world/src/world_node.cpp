@@ -26,6 +26,7 @@ std::string validate(const WorldNodeConfig& c) {
   for (const std::string& e : {range("rate_hz", c.rate_hz, 0.1, 1000.0),
                                range("lock_step_timeout_s", c.lock_step_timeout_s, 0.01, 3600.0),
                                range("lock_step_resend_s", c.lock_step_resend_s, 0.001, 60.0),
+                               range("lock_step_settle_s", c.lock_step_settle_s, 0.0, 600.0),
                                range("wheelbase_m", c.wheelbase_m, 0.5, 20.0),
                                range("plan_timeout_s", c.plan_timeout_s, 0.0, 60.0),
                                range("fallback_decel_mps2", c.fallback_decel_mps2, 0.0, 12.0)}) {
@@ -165,28 +166,51 @@ RunResult run_world(bus::Bus& bus, WorldNode& node, WorldSource& source, double 
   const auto end = source.end_time_s();
   const double last = end ? std::min(duration_s, *end) : duration_s;
   const auto stopping = [&] { return options.keep_running && !options.keep_running(); };
-  while (node.next_tick_time_s() <= last + 1e-9) {
-    if (stopping()) break;
-    // Lock-step: wait (spinning) until every peer has reported the previous tick.
+  const WorldNodeConfig& config = node.config();
+  if (config.lock_step_settle_s > 0.0 && !config.lock_step_nodes.empty()) {
     const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::duration<double>(node.config().lock_step_timeout_s);
+                          std::chrono::duration<double>(config.lock_step_timeout_s);
+    while (node.matched_status_writers() < config.lock_step_nodes.size() && !stopping()) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        result.ok = false;
+        result.error = concat("lock-step: ", node.matched_status_writers(), " of ",
+                              config.lock_step_nodes.size(),
+                              " nodes' status writers matched within ",
+                              config.lock_step_timeout_s, " s");
+        return result;
+      }
+      bus.spin_once(1ms);
+    }
+    const auto settled = std::chrono::steady_clock::now() +
+                         std::chrono::duration<double>(config.lock_step_settle_s);
+    while (std::chrono::steady_clock::now() < settled && !stopping()) bus.spin_once(1ms);
+  }
+  // Lock-step: wait (spinning) until every peer has reported the last tick published.
+  const auto wait_for_peers = [&] {
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration<double>(config.lock_step_timeout_s);
     auto resend = std::chrono::steady_clock::now() +
-                  std::chrono::duration<double>(node.config().lock_step_resend_s);
+                  std::chrono::duration<double>(config.lock_step_resend_s);
     while (!node.peers_caught_up() && !stopping()) {
       if (std::chrono::steady_clock::now() > resend) {
         node.republish_last_tick();
         resend += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-            std::chrono::duration<double>(node.config().lock_step_resend_s));
+            std::chrono::duration<double>(config.lock_step_resend_s));
       }
       if (std::chrono::steady_clock::now() > deadline) {
         result.ok = false;
         result.error =
             concat("lock-step: not every node in world.lock_step_nodes reported tick ",
-                   node.counters().ticks - 1, " within ", node.config().lock_step_timeout_s, " s");
-        return result;
+                   node.counters().ticks - 1, " within ", config.lock_step_timeout_s, " s");
+        return false;
       }
       bus.spin_once(1ms);
     }
+    return true;
+  };
+  while (node.next_tick_time_s() <= last + 1e-9) {
+    if (stopping()) break;
+    if (!wait_for_peers()) return result;
     if (options.real_time_factor > 0.0) {
       const auto due =
           wall_start +
@@ -198,6 +222,9 @@ RunResult run_world(bus::Bus& bus, WorldNode& node, WorldSource& source, double 
     node.publish_next_tick();
     bus.spin_once(0ns);
   }
+  // The last tick too: a world that left before its peers had it could take the tick
+  // with it (its writer gone before delivery), and they would wait for it forever.
+  if (!stopping() && !wait_for_peers()) return result;
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -26,6 +26,7 @@
 #include "cooperrisk/agents/detector_model.hpp"
 #include "cooperrisk/agents/lidar_detector.hpp"
 #include "cooperrisk/agents/v2x_link.hpp"
+#include "cooperrisk/bus/acknowledgments.hpp"
 #include "cooperrisk/bus/bus.hpp"
 #include "cooperrisk/sim/lidar.hpp"
 #include "cooperrisk/sim/lidar_visibility.hpp"
@@ -114,6 +115,12 @@ class AgentNode {
   /// Wall timing: how long until the next held frame is due (zero when one is overdue),
   /// nullopt when none is held or in sim timing. Bounds the spin timeout.
   [[nodiscard]] std::optional<std::chrono::nanoseconds> time_to_next_release() const;
+
+  /// Waits until every reliable subscriber acknowledged what the node published (its last
+  /// outputs and tick report), at most `timeout`; call before the process exits.
+  bool flush(std::chrono::nanoseconds timeout) {
+    return bus::wait_for_acknowledgments(timeout, info_pub_, detections_pub_, ego_pub_, status_pub_);
+  }
 
  private:
   void on_ground_truth(const msg::GroundTruth& truth);

@@ -41,6 +41,9 @@ namespace cooperrisk::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadConfig = 2;
+/// How long a role waits at exit for its reliable subscribers to acknowledge its last
+/// samples (the node's flush()): its last tick report must not leave with it.
+inline constexpr std::chrono::seconds kExitFlushTimeout{2};
 
 /// The options shared by every role executable (see the header comment).
 struct NodeOptions {

@@ -11,7 +11,8 @@
 // Topics out: v2x/fused_objects (keyed by ego id), v2x/fused_detections (DetectionFrame
 //             keyed by ego id: the fused detections before tracking, ego frame; what
 //             AP@0.5 is measured on), v2x/status (counters, per-agent gate counters,
-//             the lock-step report of the tick).
+//             shared.agents_active: the agents whose frames are taken now, the
+//             lock-step report of the tick).
 //
 // Perception modes (experiments): v2x = every agent within communication range;
 // single = the ego's own detections only; gt = ground truth with its ids (no detection,
@@ -44,6 +45,7 @@
 #include <utility>
 #include <vector>
 
+#include "cooperrisk/bus/acknowledgments.hpp"
 #include "cooperrisk/bus/bus.hpp"
 #include "cooperrisk/fusion/fusion_config.hpp"
 #include "cooperrisk/fusion/input_gate.hpp"
@@ -129,6 +131,12 @@ class FusionNode {
   [[nodiscard]] std::optional<std::uint64_t> last_tick() const { return last_tick_; }
   /// The tracker of one ego view (nullptr before its first view, and in gt mode).
   [[nodiscard]] const Tracker* tracker(std::string_view ego_id) const;
+
+  /// Waits until every reliable subscriber acknowledged what the node published (its last
+  /// outputs and tick report), at most `timeout`; call before the process exits.
+  bool flush(std::chrono::nanoseconds timeout) {
+    return bus::wait_for_acknowledgments(timeout, objects_pub_, detections_pub_, status_pub_);
+  }
 
  private:
   struct EgoView {

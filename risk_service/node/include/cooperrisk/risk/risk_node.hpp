@@ -47,6 +47,7 @@
 #include <utility>
 #include <vector>
 
+#include "cooperrisk/bus/acknowledgments.hpp"
 #include "cooperrisk/bus/bus.hpp"
 #include "cooperrisk/map/lane_graph.hpp"
 #include "cooperrisk/msg/messages.hpp"
@@ -171,6 +172,12 @@ class RiskNode {
   }
   /// The last tick reported, if any.
   [[nodiscard]] std::optional<std::uint64_t> last_tick() const { return last_tick_; }
+
+  /// Waits until every reliable subscriber acknowledged what the node published (its last
+  /// outputs and tick report), at most `timeout`; call before the process exits.
+  bool flush(std::chrono::nanoseconds timeout) {
+    return bus::wait_for_acknowledgments(timeout, predictions_pub_, maps_pub_, status_pub_);
+  }
 
  private:
   struct PendingTick {

@@ -33,6 +33,11 @@ struct WorldNodeConfig {
   double lock_step_timeout_s = 30.0;
   /// While waiting for lock-step reports, publish the last tick again this often [s].
   double lock_step_resend_s = 0.5;
+  /// Across processes: before tick 0, wait until the v2x/status writers of as many
+  /// participants as there are lock-step nodes have matched, then this long more, so
+  /// that the nodes have discovered each other too; data a node writes before a reader
+  /// has matched it is not delivered (volatile topics) [s, wall]. 0 = start at once.
+  double lock_step_settle_s = 0.0;
   /// CAVs follow their plans (closed loop); otherwise the source moves them (open loop).
   bool closed_loop = false;
   double wheelbase_m = 2.8;
@@ -48,6 +53,8 @@ struct WorldNodeConfig {
     v("lock_step_timeout_s", lock_step_timeout_s, "wall-time wait for lock-step reports [s]");
     v("lock_step_resend_s", lock_step_resend_s,
       "re-publish the last tick this often while waiting [s]");
+    v("lock_step_settle_s", lock_step_settle_s,
+      "before tick 0: every node's status writer matched, then wait this long [s]; 0 = no");
     v("closed_loop", closed_loop, "CAVs follow v2x/plan (kinematic bicycle)");
     v("wheelbase_m", wheelbase_m, "closed loop: CAV wheelbase [m]");
     v("plan_timeout_s", plan_timeout_s, "closed loop: plans older than this are stale [s]");
@@ -85,6 +92,11 @@ class WorldNode {
   /// True when every lock-step node has reported the last published tick (always true
   /// without lock-step nodes).
   [[nodiscard]] bool peers_caught_up() const;
+  /// v2x/status writers matched by the node's reader (its own may count): how many
+  /// participants it has discovered.
+  [[nodiscard]] std::uint32_t matched_status_writers() const {
+    return status_sub_.status().matched;
+  }
   /// Sim time of the next tick [s].
   [[nodiscard]] double next_tick_time_s() const;
   [[nodiscard]] const WorldCounters& counters() const { return counters_; }
@@ -126,7 +138,8 @@ struct RunResult {
 };
 
 /// Publishes ticks up to `duration_s` of sim time (or the source's end), spinning the
-/// bus between them, waiting for lock-step peers and pacing to real_time_factor.
+/// bus between them, waiting for lock-step peers (before tick 0 for lock_step_settle_s,
+/// after the last tick for its reports) and pacing to real_time_factor.
 [[nodiscard]] RunResult run_world(bus::Bus& bus, WorldNode& node, WorldSource& source,
                                   double duration_s, const RunOptions& options);
 
