@@ -4,6 +4,7 @@
 // another unchanged.
 
 #include "cooperrisk/eval/recorder.hpp"
+#include "cooperrisk/eval/record_session.hpp"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -481,6 +482,30 @@ TEST_F(RecorderTest, RecorderStopsAfterMaxTicks) {
   EXPECT_EQ(recorder.messages(), 6U);
   ASSERT_TRUE(w->close());
   EXPECT_EQ(query_int(path, "SELECT max(tick) FROM clock"), 2);
+}
+
+// A recorder config's metadata entries land in run_metadata (a value may hold '='); a
+// malformed entry or one of the recorder's own keys is refused naming it.
+TEST(RecordConfigMetadata, EntriesAreCheckedAndStored) {
+  eval::RecordConfig c;
+  c.output = "run.db";
+  c.metadata = {"perception=v2x", "run_config={\"a\": \"x=y\"}"};
+  EXPECT_EQ(eval::validate(c), std::nullopt);
+  const eval::RunMetadata meta = eval::process_metadata("cooperrisk test", "cyclone", c, 7);
+  EXPECT_EQ(meta.extra.at("perception"), "v2x");
+  EXPECT_EQ(meta.extra.at("run_config"), "{\"a\": \"x=y\"}");
+  EXPECT_EQ(meta.extra.at("dds_domain"), "7");
+  for (const char* bad : {"no_equals_sign", "=value", "bad key=1"}) {
+    c.metadata = {bad};
+    const auto e = eval::validate(c);
+    ASSERT_TRUE(e.has_value()) << bad;
+    EXPECT_NE(e->find(bad), std::string::npos) << *e;
+  }
+  c.metadata = {"scenario=t_junction"};
+  ASSERT_TRUE(eval::validate(c).has_value());
+  EXPECT_NE(eval::validate(c)->find("scenario:"), std::string::npos);
+  c.metadata = {"closed_cleanly=1"};
+  EXPECT_TRUE(eval::validate(c).has_value());
 }
 
 TEST(RecordingSchema, ParsesMessageTypeNames) {

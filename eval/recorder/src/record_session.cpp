@@ -1,10 +1,12 @@
 #include "cooperrisk/eval/record_session.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <iterator>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "cooperrisk/bus/qos.hpp"
@@ -19,6 +21,23 @@ std::optional<std::string> validate(const RecordConfig& c) {
   if (!(c.idle_s >= 0.0)) return "idle_s: expected >= 0";
   if (!(c.commit_interval_ms > 0.0)) return "commit_interval_ms: expected > 0";
   if (c.node_name.empty()) return "node_name: must not be empty";
+  // The writer's own keys (recording_writer.cpp) and the ones of process_metadata().
+  static const std::set<std::string, std::less<>> kReserved = {
+      "schema_version", "tool_version",       "bus_kind",    "scenario",
+      "command_line",   "start_wall_time_ns", "start_wall_time_utc", "end_wall_time_ns",
+      "message_count",  "closed_cleanly",     "dds_domain"};
+  for (const std::string& entry : c.metadata) {
+    const auto eq = entry.find('=');
+    const std::string key = entry.substr(0, eq);
+    const bool key_ok = !key.empty() && std::all_of(key.begin(), key.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '_' || ch == '.';
+    });
+    if (eq == std::string::npos || !key_ok)
+      return "metadata: '" + entry + "': expected KEY=VALUE with a key of [A-Za-z0-9_.]";
+    if (kReserved.count(key) != 0)
+      return "metadata: '" + key + "' is the recorder's own key" +
+             (key == "scenario" ? " (set scenario: instead)" : "");
+  }
   return std::nullopt;
 }
 
@@ -53,6 +72,10 @@ RunMetadata process_metadata(const std::string& tool_version, const std::string&
   }
   meta.command_line = all;
   meta.extra["dds_domain"] = std::to_string(dds_domain);
+  for (const std::string& entry : config.metadata) {  // validate(): every entry has '='
+    const auto eq = entry.find('=');
+    meta.extra[entry.substr(0, eq)] = entry.substr(eq + 1);
+  }
   return meta;
 }
 

@@ -47,6 +47,10 @@ struct RecordConfig {
   std::string report_as;
   /// Node name of the recorder's DDS participant.
   std::string node_name = "recorder";
+  /// Further run_metadata entries, "KEY=VALUE" (the value may hold '='): a run's labels
+  /// for `cooperrisk eval` (perception, predictor, plan_variants, closed_loop, run_config;
+  /// recorded_run.hpp), as `cooperrisk deploy` writes them.
+  std::vector<std::string> metadata;
 
   template <class V>
   void visit_config(V& v) {
@@ -60,6 +64,7 @@ struct RecordConfig {
     v("commit_interval_ms", commit_interval_ms, "longest time a message stays uncommitted [ms]");
     v("report_as", report_as, "report every tick as this lock-step node; empty = none");
     v("node_name", node_name, "DDS participant name of the recorder");
+    v("metadata", metadata, "extra run_metadata entries as KEY=VALUE (a run's labels)");
   }
 };
 
