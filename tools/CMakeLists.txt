@@ -37,7 +37,7 @@ set_property(SOURCE src/record_command.cpp src/run_command.cpp APPEND PROPERTY C
 add_library(cooperrisk_deployment STATIC src/deployment.cpp)
 target_include_directories(cooperrisk_deployment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cooperrisk_deployment PUBLIC cooperrisk_bus_factory cooperrisk_core PRIVATE cooperrisk_warnings)
-target_sources(cooperrisk_tools PRIVATE src/launch_command.cpp)
+target_sources(cooperrisk_tools PRIVATE src/launch_command.cpp src/deploy_command.cpp)
 target_link_libraries(cooperrisk_tools PRIVATE cooperrisk_deployment cooperrisk_node_cli)
 
 add_executable(cooperrisk cooperrisk/main.cpp)

@@ -14,6 +14,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from metrics_compare import compare_rows  # noqa: E402
+
 cli, deploy = sys.argv[1], pathlib.Path(sys.argv[2]).resolve()
 problems = []
 KEYS = ["scenario", "perception", "predictor", "frames", "ap50", "min_ade", "min_fde", "epa",
@@ -26,18 +29,7 @@ def run(args, timeout=300):
 
 
 def same(a, b, where, skip):
-    """Every key of row a equals b's (numbers within 1e-9 relative)."""
-    for key, value in a.items():
-        if key in skip:
-            continue
-        other = b.get(key, "<missing>")
-        if isinstance(value, float) and isinstance(other, (int, float)):
-            if not math.isclose(value, other, rel_tol=1e-9, abs_tol=1e-12):
-                problems.append(f"{where}: {key} = {other}, live {value}")
-        elif isinstance(value, dict) and isinstance(other, dict):
-            same(value, other, f"{where}.{key}", set())
-        elif value != other:
-            problems.append(f"{where}: {key} = {other!r}, live {value!r}")
+    compare_rows(a, b, where, skip, problems)
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -89,16 +81,16 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # The same run with its nodes talking over DDS (one Cyclone participant, loopback):
     # scored from its recording, the same perception, prediction and planning metrics.
-    # Machine-dependent keys aside, plan_fallbacks may differ: DDS orders samples per
-    # topic only, so a planner can see the risk node's tick report before that tick's
-    # map (docs/experiments.md).
+    # Machine-dependent keys aside. DDS orders samples per topic only, so a planner can
+    # see the risk node's tick report before that tick's map; it then waits for the map
+    # (planner await_input_s), and the fallback plans are the same as in one process.
     dds = run(["run", config, "--output", tmp / "dds", "--bus", "cyclone", "--json"])
     if dds.returncode != 0:
         problems.append(f"run --bus cyclone: exit {dds.returncode}: {dds.stderr}")
     else:
         dds_row = json.loads(dds.stdout)["runs"][0]
         same(row, dds_row, "run --bus cyclone",
-             {"wall_s", "latency_ms", "plan_solve_ms_mean", "plan_fallbacks"})
+             {"wall_s", "latency_ms", "plan_solve_ms_mean"})
         print(f"over DDS: {dds_row['plan_fallbacks']} fallback plans of {dds_row['plans']}")
 
     # Bad input, each with exit 2 and a message naming the problem.

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   cooperrisk::tools::add_sweep_command(app, exit_code);
   cooperrisk::tools::add_train_command(app, exit_code);
   cooperrisk::tools::add_launch_command(app, exit_code);
+  cooperrisk::tools::add_deploy_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -33,5 +33,7 @@ void add_sweep_command(CLI::App& app, int& exit_code);
 void add_train_command(CLI::App& app, int& exit_code);
 /// `cooperrisk launch DEPLOYMENT.yaml`: starts and supervises a deployment's processes.
 void add_launch_command(CLI::App& app, int& exit_code);
+/// `cooperrisk deploy`: a run config as a deployment of one process per node.
+void add_deploy_command(CLI::App& app, int& exit_code);
 
 }  // namespace cooperrisk::tools
