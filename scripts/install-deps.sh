@@ -22,6 +22,8 @@ if [ "${1:-}" != "--build-only" ]; then
     # deployment tests (tests/deploy): compose.yaml parsed with PyYAML and validated
     # offline by docker-compose 1.29 (`config`; no Docker engine needed)
     python3-yaml docker-compose
+    # the multi-host rig (deploy/netns/rig.sh): network namespaces, veth, bridges
+    iproute2
     # training of the learned predictors (cooperrisk-train, tools/train; optional at build
     # time: without it the trainer and the libtorch parity tests are skipped)
     libtorch-dev

@@ -128,6 +128,36 @@ add_test(NAME deploy_default_deployment_one_host
          $<TARGET_FILE:cooperrisk-recorder>)
 set_tests_properties(deploy_default_deployment_one_host PROPERTIES LABELS system TIMEOUT 300)
 
+# A run config across processes (cooperrisk deploy + launch + eval) gives the metrics of
+# the same run in one process, per vendor choice.
+foreach(vendors cyclone fastdds mixed)
+  if(vendors STREQUAL "cyclone")
+    set(domain 171)
+  elseif(vendors STREQUAL "fastdds")
+    set(domain 172)
+  else()
+    set(domain 173)
+  endif()
+  add_test(NAME system_deployed_run_${vendors}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_deployed_run.py
+           $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy ${vendors} ${domain})
+  set_tests_properties(system_deployed_run_${vendors} PROPERTIES LABELS system TIMEOUT 600)
+endforeach()
+
+# The multi-host rig: the default experiment across network namespaces (skipped, exit 77,
+# where namespaces cannot be created).
+add_test(NAME deploy_netns_rig
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_netns_rig.py
+         $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy 174)
+set_tests_properties(deploy_netns_rig PROPERTIES LABELS system TIMEOUT 900 SKIP_RETURN_CODE 77
+                     RUN_SERIAL ON)
+# Network fault on the rig: one agent's link cut mid-run and restored (wall time).
+add_test(NAME deploy_netns_link_fault
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_netns_link_fault.py
+         $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy 175)
+set_tests_properties(deploy_netns_link_fault PROPERTIES LABELS system TIMEOUT 600 SKIP_RETURN_CODE 77
+                     RUN_SERIAL ON)
+
 # cooperrisk launch: the deployment file model (unit), and the launcher with the shipped
 # deployments: a 10 s run, a roadside agent killed (never / on-failure), the risk service
 # killed and restarted (planners fall back, then resume), a process never ready, a bad file.

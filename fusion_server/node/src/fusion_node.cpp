@@ -396,6 +396,8 @@ void FusionNode::publish_status(std::int64_t stamp_ns, std::uint64_t tick, doubl
   s.counters.push_back({"bus_rejected.v2x/detections", shared_sub_.status().rejected});
   s.counters.push_back({"bus_rejected.v2x/ego_detections", ego_sub_.status().rejected});
   s.counters.push_back({"bus_rejected.v2x/agent_info", info_sub_.status().rejected});
+  // Agents whose shared frames fusion takes now (silent longer than agent_timeout_s: out).
+  s.counters.push_back({"shared.agents_active", shared_gate_.active_frames(now_ns_).size()});
   for (const auto& [gate, stream] :
        {std::pair{&shared_gate_, "shared"}, std::pair{&ego_gate_, "ego"}}) {
     for (const AgentGateStatus* a : gate->agents()) {
