@@ -12,9 +12,10 @@
 //   * Start-up: once its bus and node exist the process writes one line
 //     "<program>: ready: <node> on <bus>, domain <id>" to stderr (what launchers and
 //     the system tests wait for).
-//   * Shutdown: SIGINT and SIGTERM only set a flag; the main loop ends, the node and
-//     then the bus are destroyed (DDS writers, readers and the participant deleted) and
-//     main returns normally.
+//   * Shutdown: SIGINT and SIGTERM only set a flag; the main loop ends, the node waits
+//     up to kExitFlushTimeout for its last samples to be acknowledged (flush()), the node
+//     and then the bus are destroyed (DDS writers, readers and the participant deleted)
+//     and main returns normally.
 //
 // Threading: everything here is for main()'s thread; the signal handler only writes
 // an atomic flag.
