@@ -141,7 +141,9 @@ foreach(vendors cyclone fastdds mixed)
   add_test(NAME system_deployed_run_${vendors}
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_deployed_run.py
            $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy ${vendors} ${domain})
-  set_tests_properties(system_deployed_run_${vendors} PROPERTIES LABELS system TIMEOUT 600)
+  # Serial: discovery of 12 processes must finish within the world's settle time.
+  set_tests_properties(system_deployed_run_${vendors} PROPERTIES LABELS system TIMEOUT 600
+                       RUN_SERIAL ON)
 endforeach()
 
 # The multi-host rig: the default experiment across network namespaces (skipped, exit 77,

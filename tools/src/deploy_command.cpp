@@ -53,8 +53,8 @@ constexpr int kRigFirstHost = 10;
 constexpr std::size_t kRigMaxProcesses = 240;
 /// Lock-step across processes: once the world has discovered every node, it waits this
 /// long before tick 0 for the nodes to discover each other (WorldNodeConfig) [s]. Measured
-/// on loopback: endpoints match within a few hundred ms of the participants.
-constexpr double kLockStepSettleS = 1.0;
+/// on loopback, 12 Fast DDS processes: 0.5-1.5 s of tick-0 resends after a 1 s settle.
+constexpr double kLockStepSettleS = 2.0;
 /// Wall time: the launcher stops the processes this long after the run's duration [s].
 constexpr double kWallTimeGraceS = 10.0;
 
