@@ -368,6 +368,13 @@ TEST(Opv2vPointCloud, BadCloudsAreErrorsNamingTheFile) {
   f.put("641/000070.pcd", pcd_header(2, "ascii") + "1 2 3 4\n5 6 7\n");
   EXPECT_EQ(load(f, 641, 1).error,
             a + "000070.pcd: unreadable PCD file: line 13: 3 values, expected 4");
+  // Found by fuzz_opv2v: a huge COUNT made the ASCII check allocate one column per count
+  // (std::length_error out of the reader).
+  f.put("641/000070.pcd", pcd_header(1, "ascii").replace(pcd_header(1, "ascii").find("COUNT 1"),
+                                                          7, "COUNT 4294967296") +
+                              "1 2 3 4\n");
+  EXPECT_EQ(load(f, 641, 1).error, a + "000070.pcd: unreadable PCD file: field 'x' has an "
+                                       "implausible COUNT 4294967296 (more than 65536)");
   f.put("641/000070.pcd",
         pcd_header(2, "ascii").replace(pcd_header(2, "ascii").find("WIDTH 2"), 7, "WIDTH 3"));
   EXPECT_EQ(load(f, 641, 1).error,

@@ -140,7 +140,16 @@ class HeaderChecker {
       return "FIELDS, SIZE, TYPE and COUNT have different lengths";
     }
     h_.point_bytes = 0;
+    // Bounds that keep a point's size far from overflow (and far above any real layout:
+    // PCL's own files hold counts of at most a few hundred, e.g. FPFH's 33).
+    constexpr std::size_t kMaxFieldCount = std::size_t{1} << 16;
+    constexpr std::size_t kMaxFields = 1024;
+    if (h_.fields.size() > kMaxFields) return "implausible FIELDS (more than 1024 fields)";
     for (std::size_t i = 0; i < h_.fields.size(); ++i) {
+      if (counts_[i] > kMaxFieldCount) {
+        return "field '" + h_.fields[i] + "' has an implausible COUNT " +
+               std::to_string(counts_[i]) + " (more than 65536)";
+      }
       const std::size_t size = sizes_[i];
       const bool size_ok = size == 1 || size == 2 || size == 4 || size == 8;
       if (!size_ok || (types_[i] != "F" && types_[i] != "I" && types_[i] != "U") ||
