@@ -122,6 +122,11 @@ TEST_F(SafetensorsTest, BadHeadersAreReported) {
   write_bytes(path("j"), raw_file("{not json", 0));
   EXPECT_NE(error_of([&] { (void)read_safetensors(path("j")); }).find("header is not JSON"),
             std::string::npos);
+  // Found by fuzz_safetensors: a number beyond double is nlohmann's out_of_range, which
+  // escaped the reader as a foreign exception.
+  write_bytes(path("n"), raw_file(R"({"w":7777000000000000000000066e6666666})", 0));
+  EXPECT_NE(error_of([&] { (void)read_safetensors(path("n")); }).find("header is not JSON"),
+            std::string::npos);
   write_bytes(path("d"), raw_file(R"({"w":{"dtype":"F16","shape":[2],"data_offsets":[0,4]}})", 4));
   EXPECT_EQ(error_of([&] { (void)read_safetensors(path("d")); }),
             path("d") + ": tensor \"w\" has dtype \"F16\", expected \"F32\"");

@@ -135,7 +135,8 @@ TensorFile read_safetensors(const std::string& path) {
   try {
     header = nlohmann::json::parse(bytes.begin() + 8,
                                    bytes.begin() + 8 + static_cast<std::ptrdiff_t>(header_size));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double (found by fuzz_safetensors)
     fail(path, std::string("header is not JSON: ") + e.what());
   }
   if (!header.is_object()) fail(path, "header is not a JSON object");
