@@ -614,6 +614,14 @@ TEST(ConfigErrorTest, SyntaxErrorHasPosition) {
             "YAML syntax error: illegal map value (test.yaml:2:12)");
 }
 
+// Found by fuzz_config_yaml: yaml-cpp 0.7 never returned on ",\0\0" (a 3-byte config file
+// hung every role at start-up). A NUL byte is refused with its position, before yaml-cpp.
+TEST(ConfigErrorTest, ANulByteIsRefusedWithItsPosition) {
+  EXPECT_EQ(load_error(std::string(",\0\0", 3)), "not a YAML text file: a NUL byte at test.yaml:1:2");
+  EXPECT_EQ(load_error(std::string("agent_id: a\npeers: [1\0]\n", 24)),
+            "not a YAML text file: a NUL byte at test.yaml:2:10");
+}
+
 TEST(ConfigErrorTest, SeveralDocumentsAreRejected) {
   EXPECT_EQ(load_error("agent_id: a\n---\nagent_id: b\n"),
             "expected one YAML document, found 2 (test.yaml:3:1)");

@@ -257,6 +257,15 @@ std::optional<Node> Node::child(std::string_view key) const {
 
 Node parse_string(std::string_view yaml, std::string_view source_name) {
   auto source = std::make_shared<const std::string>(source_name);
+  // yaml-cpp 0.7 loops forever on some inputs holding a NUL byte (",\0\0" is one; found
+  // by fuzz_config_yaml), and YAML text has none: refuse it first.
+  if (const auto nul = yaml.find('\0'); nul != std::string_view::npos) {
+    const auto line = std::count(yaml.begin(), yaml.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+    const auto line_start = yaml.rfind('\n', nul);
+    const auto column = line_start == std::string_view::npos ? nul : nul - line_start - 1;
+    throw ConfigError("not a YAML text file: a NUL byte at " + *source + ":" +
+                      std::to_string(line + 1) + ":" + std::to_string(column + 1));
+  }
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(std::string(yaml));
