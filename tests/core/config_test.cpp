@@ -624,7 +624,14 @@ TEST(ConfigErrorTest, ANulByteIsRefusedWithItsPosition) {
 
 TEST(ConfigErrorTest, SeveralDocumentsAreRejected) {
   EXPECT_EQ(load_error("agent_id: a\n---\nagent_id: b\n"),
-            "expected one YAML document, found 2 (test.yaml:3:1)");
+            "expected one YAML document, found a second one (test.yaml:2:1)");
+  // Found by fuzz_config_yaml: after a top-level node a ',' made yaml-cpp's LoadAll report
+  // empty documents for ever (every role hung at start-up on such a file).
+  for (const char* text : {",", "[1],", "\"x\",", "# c\n\n   ,  x", "---\n,\n"}) {
+    EXPECT_NE(load_error(text).find("expected one YAML document, found a second one"),
+              std::string::npos)
+        << text;
+  }
 }
 
 // ---- Errors: scalars -----------------------------------------------------------

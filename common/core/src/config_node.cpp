@@ -3,10 +3,13 @@
 #include <cerrno>
 #include <cstdio>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
+
+#include <yaml-cpp/eventhandler.h>
 
 #include "config_internal.hpp"
 #include "cooperrisk/core/detail/config_reader.hpp"
@@ -255,6 +258,27 @@ std::optional<Node> Node::child(std::string_view key) const {
   return std::nullopt;
 }
 
+namespace {
+
+/// Records where each document starts; everything else is ignored.
+struct DocumentStarts final : YAML::EventHandler {
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& /*mark*/, YAML::anchor_t /*anchor*/) override {}
+  void OnAlias(const YAML::Mark& /*mark*/, YAML::anchor_t /*anchor*/) override {}
+  void OnScalar(const YAML::Mark& /*mark*/, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                const std::string& /*value*/) override {}
+  void OnSequenceStart(const YAML::Mark& /*mark*/, const std::string& /*tag*/,
+                       YAML::anchor_t /*anchor*/, YAML::EmitterStyle::value /*style*/) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& /*mark*/, const std::string& /*tag*/, YAML::anchor_t /*anchor*/,
+                  YAML::EmitterStyle::value /*style*/) override {}
+  void OnMapEnd() override {}
+};
+
+}  // namespace
+
 Node parse_string(std::string_view yaml, std::string_view source_name) {
   auto source = std::make_shared<const std::string>(source_name);
   // yaml-cpp 0.7 loops forever on some inputs holding a NUL byte (",\0\0" is one; found
@@ -266,21 +290,28 @@ Node parse_string(std::string_view yaml, std::string_view source_name) {
     throw ConfigError("not a YAML text file: a NUL byte at " + *source + ":" +
                       std::to_string(line + 1) + ":" + std::to_string(column + 1));
   }
-  std::vector<YAML::Node> documents;
+  // One document: yaml-cpp's LoadAll never ends on some inputs (a ',' right after a
+  // top-level node, e.g. "[1],": its parser keeps reporting empty documents; found by
+  // fuzz_config_yaml). So the documents are counted with the parser, up to the second,
+  // and the first is then loaded alone.
+  YAML::Node document;
   try {
-    documents = YAML::LoadAll(std::string(yaml));
+    std::istringstream in{std::string(yaml)};
+    YAML::Parser parser(in);
+    DocumentStarts starts;
+    int documents = 0;
+    while (documents < 2 && parser.HandleNextDocument(starts)) ++documents;
+    if (documents > 1) {
+      throw ConfigError("expected one YAML document, found a second one (" +
+                        detail::location(*source, starts.marks.at(1)) + ")");
+    }
+    if (documents == 1) document = YAML::Load(std::string(yaml));
   } catch (const YAML::Exception& e) {
     throw ConfigError("YAML syntax error: " + e.msg + " (" + detail::location(*source, e.mark) +
                       ")");
   }
-  if (documents.size() > 1) {
-    throw ConfigError("expected one YAML document, found " + std::to_string(documents.size()) +
-                      " (" + detail::location(*source, documents[1].Mark()) + ")");
-  }
   detail::NodeData root;
-  if (!documents.empty()) {
-    root.yaml = documents.front();
-  }
+  root.yaml = document;
   root.source = std::move(source);
   root.mark = root.yaml.Mark();
   return detail::NodeAccess::make(std::move(root));
