@@ -16,7 +16,6 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -83,13 +82,6 @@ bus::BusKind vendor_of(const std::string& vendors, Role role) {
   return upstream ? bus::BusKind::kCyclone : bus::BusKind::kFastDds;
 }
 
-/// A number as YAML and command lines want it ("220", "0.5").
-std::string num(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
-
 template <class T>
 void write_config(const fs::path& file, const T& value, const std::string& what) {
   std::ofstream out(file);
@@ -143,15 +135,15 @@ int run_deploy(const DeployOptions& o) {
     deployment.loopback = true;
     deployment.ready_timeout_s = timeout_s;
     const std::vector<std::string> tick_args = {"--ticks", std::to_string(ticks), "--timeout",
-                                                num(timeout_s)};
+                                                format_number(timeout_s)};
     const auto add = [&](const std::string& name, Role role, bool with_ticks) {
       ProcessSpec p;
       p.name = name;
       p.role = role;
       p.config = name + ".yaml";
       p.bus = vendor_of(o.vendors, role);
-      p.args = with_ticks && !o.wall_time ? tick_args
-                                          : std::vector<std::string>{"--timeout", num(timeout_s)};
+      const std::vector<std::string> timeout_args = {"--timeout", format_number(timeout_s)};
+      p.args = with_ticks && !o.wall_time ? tick_args : timeout_args;
       deployment.processes.push_back(std::move(p));
     };
 
@@ -227,7 +219,8 @@ int run_deploy(const DeployOptions& o) {
       for (std::size_t i = 0; i < deployment.processes.size(); ++i)
         peers.push_back(kRigNetwork + std::to_string(kRigFirstHost + i));
       std::ofstream plan(dir / "netns.tsv");
-      plan << "# The rig of deployment.yaml: deploy/netns/rig.sh run " << (dir / "netns.tsv").string()
+      plan << "# The rig of deployment.yaml: deploy/netns/rig.sh run "
+           << (dir / "netns.tsv").string()
            << " -- cooperrisk launch " << (dir / "deployment.yaml").string() << "\n"
            << "bridge " << kRigBridge << " " << bridge_address << "/" << kRigPrefix << "\n";
       deployment.loopback = false;
@@ -245,7 +238,8 @@ int run_deploy(const DeployOptions& o) {
       if (!plan) throw std::runtime_error((dir / "netns.tsv").string() + ": cannot write");
     }
     const std::string launch =
-        (o.netns ? "deploy/netns/rig.sh run " + (dir / "netns.tsv").string() + " -- " : std::string()) +
+        (o.netns ? "deploy/netns/rig.sh run " + (dir / "netns.tsv").string() + " -- "
+                 : std::string()) +
         "cooperrisk launch " + (dir / "deployment.yaml").string();
     const std::string score =
         "cooperrisk eval " + (dir / "recording.db").string() + " --output " + dir.string();
@@ -261,7 +255,8 @@ int run_deploy(const DeployOptions& o) {
     (void)load_deployment(dir / "deployment.yaml");
     std::cout << "wrote " << (dir / "deployment.yaml").string() << ": "
               << deployment.processes.size() << " processes on " << o.vendors << ", domain "
-              << domain << ", " << ticks << (o.wall_time ? " ticks in wall time" : " ticks in lock-step")
+              << domain << ", " << ticks
+              << (o.wall_time ? " ticks in wall time" : " ticks in lock-step")
               << (o.netns ? ", one network namespace each" : "") << "\nrun and score it:\n  "
               << launch << "\n  " << score << "\n";
   } catch (const config::ConfigError& e) {

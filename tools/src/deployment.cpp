@@ -54,11 +54,6 @@ bool valid_name(const std::string& name) {
   });
 }
 
-std::string fmt(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
 
 }  // namespace
 
@@ -70,9 +65,9 @@ Deployment load_deployment(const fs::path& file) {
   if (s.monitor_bus == bus::BusKind::kInProcess) {
     fail(file, "monitor_bus = inproc, expected fastdds or cyclone (inproc has no peers)");
   }
-  if (!(s.ready_timeout_s > 0.0)) fail(file, "ready_timeout_s = " + fmt(s.ready_timeout_s) + ", expected > 0");
-  if (!(s.duration_s >= 0.0)) fail(file, "duration_s = " + fmt(s.duration_s) + ", expected >= 0 (0 = until a signal)");
-  if (!(s.stop_grace_s > 0.0)) fail(file, "stop_grace_s = " + fmt(s.stop_grace_s) + ", expected > 0");
+  if (!(s.ready_timeout_s > 0.0)) fail(file, "ready_timeout_s = " + format_number(s.ready_timeout_s) + ", expected > 0");
+  if (!(s.duration_s >= 0.0)) fail(file, "duration_s = " + format_number(s.duration_s) + ", expected >= 0 (0 = until a signal)");
+  if (!(s.stop_grace_s > 0.0)) fail(file, "stop_grace_s = " + format_number(s.stop_grace_s) + ", expected > 0");
   if (s.processes.empty()) fail(file, "processes: empty, expected at least one process");
   s.dds = resolve(file, s.dds);
   if (!s.dds.empty() && !fs::is_regular_file(s.dds)) fail(file, "dds = " + s.dds + ": no such file");
@@ -93,7 +88,7 @@ Deployment load_deployment(const fs::path& file) {
     p.dds = p.dds.empty() ? s.dds : resolve(file, p.dds);
     if (!p.dds.empty() && !fs::is_regular_file(p.dds)) fail(file, at + ".dds = " + p.dds + ": no such file");
     if (!(p.restart_delay_s >= 0.0 && p.restart_delay_s <= 3600.0)) {
-      fail(file, at + ".restart_delay_s = " + fmt(p.restart_delay_s) + ", expected in [0, 3600]");
+      fail(file, at + ".restart_delay_s = " + format_number(p.restart_delay_s) + ", expected in [0, 3600]");
     }
     if (p.max_restarts > 1000) {
       fail(file, at + ".max_restarts = " + std::to_string(p.max_restarts) + ", expected in [0, 1000]");
@@ -103,6 +98,12 @@ Deployment load_deployment(const fs::path& file) {
     }
   }
   return d;
+}
+
+std::string format_number(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
 }
 
 std::string_view role_executable(Role role) { return info(role).executable; }

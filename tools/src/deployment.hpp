@@ -120,6 +120,9 @@ struct Deployment {
 /// [0, 3600], max_restarts <= 1000. Throws config::ConfigError naming file and field.
 [[nodiscard]] Deployment load_deployment(const std::filesystem::path& file);
 
+/// A number as log lines, YAML and command lines want it: shortest form ("0.5", "220").
+[[nodiscard]] std::string format_number(double v);
+
 /// The executable's file name of a role ("cooperrisk-agent", ...).
 [[nodiscard]] std::string_view role_executable(Role role);
 /// The executable's folder inside a CMake build tree, relative to its root ("agents/node").

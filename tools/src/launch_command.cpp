@@ -59,13 +59,6 @@ double seconds(Steady::duration d) { return std::chrono::duration<double>(d).cou
 
 void log(const std::string& line) { std::cerr << kProgram << ": " << line << std::endl; }
 
-/// A number of seconds for the log ("0.5", "10").
-std::string num(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
-
 /// One process of the deployment and its runs.
 struct Proc {
   const ProcessSpec* spec = nullptr;
@@ -336,7 +329,7 @@ void Launcher::on_exit(Proc& p, int code) {
   drain(p);
   const auto decision = decide_after_exit(*p.spec, code, p.restarts, stopping_);
   log(p.spec->name + " (pid " + std::to_string(pid) + ") " + describe_exit(code) + ": " +
-      (decision.restart ? "restarting in " + num(decision.delay_s) + " s (" + decision.reason + ")"
+      (decision.restart ? "restarting in " + format_number(decision.delay_s) + " s (" + decision.reason + ")"
                         : "not restarted (" + decision.reason + ")"));
   p.ready = false;
   if (decision.restart) {
@@ -374,7 +367,7 @@ void Launcher::stop_all() {
   for (Proc& p : procs_) {
     if (!p.running()) continue;
     log(p.spec->name + " (pid " + std::to_string(p.pid) + ") still running " +
-        num(d_.spec.stop_grace_s) + " s after SIGTERM: SIGKILL");
+        format_number(d_.spec.stop_grace_s) + " s after SIGTERM: SIGKILL");
     ::kill(p.pid, SIGKILL);
     int status = 0;
     ::waitpid(p.pid, &status, 0);
@@ -410,7 +403,7 @@ int Launcher::run() {
       if (!dead.empty() || now >= ready_deadline) {
         std::string names;
         for (const auto& n : dead.empty() ? not_ready() : dead) names += (names.empty() ? "" : ", ") + n;
-        log(dead.empty() ? "not ready within ready_timeout_s = " + num(d_.spec.ready_timeout_s) +
+        log(dead.empty() ? "not ready within ready_timeout_s = " + format_number(d_.spec.ready_timeout_s) +
                                " s: " + names
                          : "ended before it was ready: " + names);
         ready_failed = true;
@@ -418,7 +411,7 @@ int Launcher::run() {
       }
       if (all_ready()) all_ready_at = now;
     } else if (d_.spec.duration_s > 0 && seconds(now - *all_ready_at) >= d_.spec.duration_s) {
-      log("duration_s = " + num(d_.spec.duration_s) + " s reached: stopping");
+      log("duration_s = " + format_number(d_.spec.duration_s) + " s reached: stopping");
       break;
     }
     if (std::all_of(procs_.begin(), procs_.end(), [](const Proc& p) { return p.finished; })) {
