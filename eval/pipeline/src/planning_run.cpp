@@ -96,7 +96,6 @@ PlanningNodeConfigs planning_node_configs(const PlanningSettings& settings,
       if (variant.risk_weight) pc.mpc.risk_weight = *variant.risk_weight;
       pc.risk = settings.risk;
       nodes.planners.push_back(std::move(pc));
-      nodes.planner_variants.push_back(variant.name);
     }
   }
   return nodes;

@@ -149,7 +149,6 @@ struct PlanningResult {
 struct PlanningNodeConfigs {
   risk::RiskNodeConfig risk;
   std::vector<planner::PlannerNodeConfig> planners;  ///< variant-major, CAVs in order
-  std::vector<std::string> planner_variants;         ///< the variant of each planner
 };
 [[nodiscard]] PlanningNodeConfigs planning_node_configs(const PlanningSettings& settings,
                                                         const std::vector<std::string>& cavs);
