@@ -34,6 +34,10 @@ cooperrisk_add_gtest(bus_inproc_test SOURCES bus/inproc_bus_test.cpp
                      LIBRARIES cooperrisk_bus LABELS unit)
 cooperrisk_add_gtest(bus_conformance_test SOURCES bus/bus_conformance_test.cpp
                      LIBRARIES cooperrisk_bus_factory LABELS bus)
+cooperrisk_add_gtest(bus_security_test SOURCES bus/bus_security_test.cpp
+                     LIBRARIES cooperrisk_bus_factory LABELS bus)
+target_compile_definitions(bus_security_test PRIVATE
+                           COOPERRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cooperrisk_add_gtest(bus_malformed_input_test SOURCES bus/bus_malformed_input_test.cpp
                      LIBRARIES cooperrisk_bus_factory cooperrisk_test_support LABELS bus)
 
@@ -144,6 +148,21 @@ foreach(vendors cyclone fastdds mixed)
   # Serial: discovery of 12 processes must finish within the world's settle time.
   set_tests_properties(system_deployed_run_${vendors} PROPERTIES LABELS system TIMEOUT 600
                        RUN_SERIAL ON)
+endforeach()
+
+# The same with DDS Security (authentication, access control, encryption), per vendor
+# (secured across vendors: docs/security.md).
+foreach(vendors cyclone fastdds)
+  if(vendors STREQUAL "cyclone")
+    set(domain 176)
+  else()
+    set(domain 177)
+  endif()
+  add_test(NAME system_deployed_run_secured_${vendors}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_deployed_run.py
+           $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy ${vendors} ${domain} secured)
+  set_tests_properties(system_deployed_run_secured_${vendors} PROPERTIES LABELS system
+                       TIMEOUT 600 RUN_SERIAL ON)
 endforeach()
 
 # The multi-host rig: the default experiment across network namespaces (skipped, exit 77,

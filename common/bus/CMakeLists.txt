@@ -1,5 +1,5 @@
 # The bus interface and the in-process bus.
-add_library(cooperrisk_bus STATIC src/inproc_bus.cpp src/qos.cpp)
+add_library(cooperrisk_bus STATIC src/dds_config.cpp src/inproc_bus.cpp src/qos.cpp)
 add_library(cooperrisk::bus ALIAS cooperrisk_bus)
 target_include_directories(cooperrisk_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cooperrisk_bus PUBLIC cooperrisk_msg cooperrisk_core Threads::Threads

@@ -50,13 +50,17 @@ TEST_F(Fixture, ThreeHundredMillisecondsArriveThreeTicksLateTheEgoViewAtOnce) {
   AgentNodeConfig c = agent("cav1");
   c.link.latency_fixed_s = 0.3;
   AgentNode node(bus, c, scenario);
-  std::vector<msg::DetectionFrame> shared, ego;
+  std::vector<msg::DetectionFrame> shared, ego, other_partition;
+  // The agent publishes in the partition of its own id (what permissions grant).
   auto s1 = bus.subscribe<msg::DetectionFrame>(
-      "v2x/detections", bus::QoS::reliable(100),
+      "v2x/detections", bus::QoS::reliable(100).in_partition("cav1"),
       [&](const msg::DetectionFrame& f, const bus::SampleInfo&) { shared.push_back(f); });
   auto s2 = bus.subscribe<msg::DetectionFrame>(
-      "v2x/ego_detections", bus::QoS::reliable(100),
+      "v2x/ego_detections", bus::QoS::reliable(100).in_partition(bus::kAnyPartition),
       [&](const msg::DetectionFrame& f, const bus::SampleInfo&) { ego.push_back(f); });
+  auto s3 = bus.subscribe<msg::DetectionFrame>(
+      "v2x/detections", bus::QoS::reliable(100).in_partition("cav2"),
+      [&](const msg::DetectionFrame& f, const bus::SampleInfo&) { other_partition.push_back(f); });
   sim::WorldNode w(bus, *world, {});
   for (int k = 0; k < 10; ++k) {
     w.publish_next_tick();
@@ -64,6 +68,7 @@ TEST_F(Fixture, ThreeHundredMillisecondsArriveThreeTicksLateTheEgoViewAtOnce) {
   }
   ASSERT_EQ(ego.size(), 10u);
   ASSERT_EQ(shared.size(), 7u);  // ticks 0..6 left at ticks 3..9
+  EXPECT_TRUE(other_partition.empty());
   for (std::size_t i = 0; i < shared.size(); ++i) {
     EXPECT_EQ(shared[i].capture_stamp_ns, static_cast<std::int64_t>(i) * 100'000'000);
     EXPECT_EQ(shared[i].publish_stamp_ns - shared[i].capture_stamp_ns, 300'000'000);
@@ -85,7 +90,7 @@ TEST_F(Fixture, SharedPoseCarriesTheConfiguredNoiseAndTheCleanPoseNeverLeaves) {
   AgentNode node(bus, c, scenario);
   std::vector<msg::AgentInfo> infos;
   auto s = bus.subscribe<msg::AgentInfo>(
-      "v2x/agent_info", bus::QoS::reliable(1000),
+      "v2x/agent_info", bus::QoS::reliable(1000).in_partition("rsu1"),
       [&](const msg::AgentInfo& a, const bus::SampleInfo&) { infos.push_back(a); });
   sim::WorldNode w(bus, *world, {});
   const msg::Pose3 clean = world->agents()[2].pose;  // rsu1 (scenario order)
@@ -172,7 +177,7 @@ TEST_F(Fixture, WallTimingReallyHoldsTheFrameBackForItsLatency) {
   std::optional<std::chrono::steady_clock::time_point> arrived;
   std::vector<msg::DetectionFrame> shared;
   auto sub = bus.subscribe<msg::DetectionFrame>(
-      "v2x/detections", bus::QoS::reliable(10),
+      "v2x/detections", bus::QoS::reliable(10).in_partition(bus::kAnyPartition),
       [&](const msg::DetectionFrame& f, const bus::SampleInfo&) {
         shared.push_back(f);
         arrived = std::chrono::steady_clock::now();

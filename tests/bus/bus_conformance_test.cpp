@@ -200,6 +200,43 @@ TEST_P(BusConformance, DeadlineMissIsReported) {
   EXPECT_TRUE(spin_until([&] { return s.status().deadline_missed >= 1; }, 5s));
 }
 
+// Partitions: a subscription in `*` gets the writers of every partition and of the
+// default one; one in "cav2" gets only cav2's; the default partition only its own.
+TEST_P(BusConformance, PartitionsSeparateWritersAndTheWildcardSeesThemAll) {
+  const std::string topic = unique_topic("detections");
+  std::map<std::string, std::vector<std::string>> got;  // subscription -> agent ids
+  const auto keep = [&got](const std::string& name) {
+    return [&got, name](const msg::DetectionFrame& f, const bus::SampleInfo&) {
+      got[name].push_back(f.agent_id);
+    };
+  };
+  auto any = sub().subscribe<msg::DetectionFrame>(
+      topic, QoS::reliable(20).in_partition(bus::kAnyPartition), keep("any"));
+  auto only_cav2 =
+      sub().subscribe<msg::DetectionFrame>(topic, QoS::reliable(20).in_partition("cav2"), keep("cav2"));
+  auto plain = sub().subscribe<msg::DetectionFrame>(topic, QoS::reliable(20), keep("default"));
+  auto cav1 = pub().advertise<msg::DetectionFrame>(topic, QoS::reliable(20).in_partition("cav1"));
+  auto cav2 = pub().advertise<msg::DetectionFrame>(topic, QoS::reliable(20).in_partition("cav2"));
+  auto unpartitioned = pub().advertise<msg::DetectionFrame>(topic, QoS::reliable(20));
+  ASSERT_TRUE(spin_until([&] {
+    return cav1.status().matched == 1 && cav2.status().matched == 2 &&
+           unpartitioned.status().matched == 2 && any.status().matched == 3;
+  })) << "cav1 " << cav1.status().matched << ", cav2 " << cav2.status().matched << ", default "
+      << unpartitioned.status().matched << ", any " << any.status().matched;
+  ASSERT_TRUE(cav1.publish(sample_detection_frame(1, "cav1")));
+  ASSERT_TRUE(cav2.publish(sample_detection_frame(1, "cav2")));
+  ASSERT_TRUE(unpartitioned.publish(sample_detection_frame(1, "replay")));
+  ASSERT_TRUE(spin_until([&] {
+    return got["any"].size() == 3 && got["cav2"].size() == 1 && got["default"].size() == 1;
+  }));
+  std::sort(got["any"].begin(), got["any"].end());
+  EXPECT_EQ(got["any"], (std::vector<std::string>{"cav1", "cav2", "replay"}));
+  EXPECT_EQ(got["cav2"], std::vector<std::string>{"cav2"});
+  EXPECT_EQ(got["default"], std::vector<std::string>{"replay"});
+  EXPECT_EQ(only_cav2.status().matched, 1U);
+  EXPECT_EQ(plain.status().matched, 1U);
+}
+
 // Matching is reported on both sides and counts published samples.
 TEST_P(BusConformance, MatchedStatusIsReported) {
   const std::string topic = unique_topic("ground_truth");

@@ -139,5 +139,21 @@ TEST(InProcessBus, SpinWaitsForAPublicationFromAnotherThread) {
   EXPECT_EQ(got, 1);
 }
 
+// Partition matching as both DDS vendors do it: equal names, or a pattern on
+// either side; `*` matches the default partition too.
+TEST(Partitions, MatchLikeTheDdsVendors) {
+  EXPECT_TRUE(bus::partitions_match("", ""));
+  EXPECT_TRUE(bus::partitions_match("cav1", "cav1"));
+  EXPECT_TRUE(bus::partitions_match("*", "cav1"));
+  EXPECT_TRUE(bus::partitions_match("cav1", "*"));
+  EXPECT_TRUE(bus::partitions_match("*", ""));
+  EXPECT_TRUE(bus::partitions_match("cav?", "cav7"));
+  EXPECT_TRUE(bus::partitions_match("rsu[12]", "rsu2"));
+  EXPECT_FALSE(bus::partitions_match("cav1", "cav2"));
+  EXPECT_FALSE(bus::partitions_match("cav1", ""));
+  EXPECT_FALSE(bus::partitions_match("cav?", "cav10"));
+  EXPECT_FALSE(bus::partitions_match("rsu[12]", "rsu3"));
+}
+
 }  // namespace
 }  // namespace cooperrisk::test

@@ -91,7 +91,7 @@ struct PlannerNodeFixture : ::testing::Test {
   bus::Publisher<msg::Status> status_pub =
       bus.advertise<msg::Status>("v2x/status", bus::QoS::reliable());
   bus::Subscription<msg::Plan> plan_sub = bus.subscribe<msg::Plan>(
-      "v2x/plan", bus::QoS::latched(1),
+      "v2x/plan", bus::QoS::latched(1).in_partition(bus::kAnyPartition),
       [this](const msg::Plan& p, const bus::SampleInfo&) { plans.push_back(p); });
   bus::Subscription<msg::Status> status_sub = bus.subscribe<msg::Status>(
       "v2x/status", bus::QoS::reliable(100), [this](const msg::Status& s, const bus::SampleInfo&) {

@@ -6,7 +6,12 @@
 (loopback) and `cooperrisk eval` scores its recording: every metric but the machine-
 dependent ones (wall time, latencies, solve times) is equal, on Cyclone, on Fast DDS and
 mixed (the vendor is the argument: one deployment per ctest test). No fixed sleeps: every
-process ends after its last tick; the launcher ends when all have."""
+process ends after its last tick; the launcher ends when all have.
+
+With a fifth argument `secured` the deployment runs with DDS Security: deploy first
+refuses a PKI directory without the identities and names the make_pki.sh command that
+creates them; the test runs that command, deploys again and checks the same metrics
+(the secured processes authenticate, are granted their topics and encrypt)."""
 import json
 import pathlib
 import subprocess
@@ -17,6 +22,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).parent))
 from metrics_compare import compare_rows  # noqa: E402
 
 cli, deploy, vendors, domain = sys.argv[1], pathlib.Path(sys.argv[2]).resolve(), sys.argv[3], sys.argv[4]
+secured = len(sys.argv) > 5 and sys.argv[5] == "secured"
 MACHINE_DEPENDENT = {"wall_s", "latency_ms", "plan_solve_ms_mean"}
 problems = []
 
@@ -36,7 +42,24 @@ with tempfile.TemporaryDirectory() as tmp:
     row = json.loads(one.stdout)["runs"][0]
 
     out = tmp / vendors
-    d = run(["deploy", config, "--output", out, "--vendors", vendors, "--domain", domain])
+    security = []
+    if secured:
+        pki = tmp / "pki"
+        security = ["--security", pki]
+        refused = run(["deploy", config, "--output", out, "--vendors", vendors, "--domain", domain,
+                       *security])
+        lines = [line.strip() for line in refused.stderr.splitlines()]
+        command = [line for line in lines if line.startswith("deploy/security/make_pki.sh ")]
+        if refused.returncode == 0 or not command:
+            sys.exit(f"deploy --security without a PKI: exit {refused.returncode}: {refused.stderr!r}")
+        script, *arguments = command[0].split()
+        made = subprocess.run(["bash", deploy.parent / script, *arguments], capture_output=True,
+                              text=True, timeout=120)
+        if made.returncode != 0:
+            sys.exit(f"{command[0]}: exit {made.returncode}: {made.stderr}")
+        print(f"PKI: {len(arguments) - 1} identities ({' '.join(arguments[1:])})")
+    d = run(["deploy", config, "--output", out, "--vendors", vendors, "--domain", domain, "--force",
+             *security])
     if d.returncode != 0:
         sys.exit(f"deploy: exit {d.returncode}: {d.stderr}")
     spec = (out / "deployment.yaml").read_text()
@@ -49,16 +72,21 @@ with tempfile.TemporaryDirectory() as tmp:
     if evaluated.returncode != 0:
         sys.exit(f"eval: exit {evaluated.returncode}: {evaluated.stderr}")
     deployed = json.loads(evaluated.stdout)["runs"][0]
-    compare_rows(row, deployed, f"{vendors} deployment", MACHINE_DEPENDENT, problems)
+    label = f"{'secured ' if secured else ''}{vendors} deployment"
+    compare_rows(row, deployed, label, MACHINE_DEPENDENT, problems)
+    if secured:
+        profiles = list(out.glob("dds_*.yaml"))
+        if not profiles or any("permissions:" not in p.read_text() for p in profiles):
+            problems.append(f"not every DDS profile of the secured deployment has security: {profiles}")
     if not (out / "metrics.json").is_file():
         problems.append("eval --output did not write metrics.json")
-    print(f"{vendors}: {len(summary.get('processes', []))} processes, AP {deployed.get('ap50')}, "
+    print(f"{label}: {len(summary.get('processes', []))} processes, AP {deployed.get('ap50')}, "
           f"minADE {deployed.get('min_ade')}, CR {deployed.get('cr')}, "
           f"{deployed.get('plan_fallbacks')} fallbacks of {deployed.get('plans')} plans "
           f"(one process: AP {row.get('ap50')}, CR {row.get('cr')})")
 
     # A second deploy into the same folder is refused without --force.
-    again = run(["deploy", config, "--output", out])
+    again = run(["deploy", config, "--output", out, *security])
     if again.returncode != 2 or "--force" not in again.stderr:
         problems.append(f"deploy over an existing deployment: exit {again.returncode}: {again.stderr!r}")
 

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,7 @@ struct DeployOptions {
   std::optional<std::uint32_t> domain;
   double timeout_s = 0.0;  // 0 = from the run's length
   bool netns = false;
+  std::string security;  // PKI directory of deploy/security/make_pki.sh; empty = off
   bool wall_time = false;
   bool force = false;
 };
@@ -82,6 +84,68 @@ bus::BusKind vendor_of(const std::string& vendors, Role role) {
   return upstream ? bus::BusKind::kCyclone : bus::BusKind::kFastDds;
 }
 
+/// The DDS Security identity of a process: deploy/security/make_pki.sh's ROLE[:ID]
+/// (its directory is ROLE or ROLE_ID). Agents and planners have their own, bound to
+/// the partition of their id; the recorder and the launcher read as observers.
+std::string identity_of(Role role, const std::string& id) {
+  switch (role) {
+    case Role::kAgent:
+      return "agent:" + id;
+    case Role::kPlanner:
+      return "planner:" + id;
+    case Role::kFusionServer:
+      return "fusion";
+    case Role::kRiskService:
+      return "risk";
+    case Role::kWorld:
+      return "world";
+    case Role::kRecorder:
+      break;
+  }
+  return "observer";
+}
+
+std::string identity_directory(const std::string& identity) {
+  std::string name = identity;
+  std::replace(name.begin(), name.end(), ':', '_');
+  return name;
+}
+
+/// The security files of `identity` in the PKI directory `pki` (make_pki.sh's layout).
+bus::DdsSecurityConfig pki_files(const fs::path& pki, const std::string& identity) {
+  const fs::path own = pki / identity_directory(identity);
+  bus::DdsSecurityConfig s;
+  s.identity_ca = (pki / "ca" / "identity_ca.pem").string();
+  s.identity_certificate = (own / "cert.pem").string();
+  s.private_key = (own / "key.pem").string();
+  s.permissions_ca = (pki / "ca" / "permissions_ca.pem").string();
+  s.governance = (pki / "governance.p7s").string();
+  s.permissions = (own / "permissions.p7s").string();
+  return s;
+}
+
+/// Throws naming the make_pki.sh command that creates what `identities` lack in `pki`.
+void require_pki(const fs::path& pki, const std::set<std::string>& identities) {
+  std::vector<std::string> missing;
+  for (const auto& identity : identities) {
+    bool complete = true;
+    const auto files = pki_files(pki, identity);
+    for (const std::string* f : {&files.identity_ca, &files.identity_certificate,
+                                 &files.private_key, &files.permissions_ca, &files.governance,
+                                 &files.permissions}) {
+      complete = complete && fs::exists(*f);
+    }
+    if (!complete) missing.push_back(identity);
+  }
+  if (missing.empty()) return;
+  std::string command = "deploy/security/make_pki.sh " + pki.string();
+  for (const auto& identity : missing) command += " " + identity;
+  throw std::runtime_error("--security " + pki.string() + ": no complete identity for " +
+                           std::to_string(missing.size()) + " of the deployment's " +
+                           std::to_string(identities.size()) + " identities; create them with\n  " +
+                           command);
+}
+
 template <class T>
 void write_config(const fs::path& file, const T& value, const std::string& what) {
   std::ofstream out(file);
@@ -96,6 +160,12 @@ int run_deploy(const DeployOptions& o) {
     config = eval::load_run_config(o.config);
   } catch (const std::exception& e) {
     std::cerr << "cooperrisk deploy: " << e.what() << "\n";
+    return 2;
+  }
+  if (!o.security.empty() && o.vendors == "mixed") {
+    std::cerr << "cooperrisk deploy: --security with --vendors mixed: secured Fast DDS <-> "
+                 "Cyclone handshakes fail in one direction (Cyclone 0.10 cannot read Fast DDS "
+                 "2.9's DH key; docs/security.md); use --vendors cyclone or fastdds\n";
     return 2;
   }
   const fs::path dir(o.output);
@@ -133,10 +203,16 @@ int run_deploy(const DeployOptions& o) {
     DeploymentFile deployment;
     deployment.domain = domain;
     deployment.loopback = true;
+    // The launcher watches like the recorder, on its vendor (a secured launcher on the
+    // other vendor would need the cross-vendor handshake that fails one way).
+    deployment.monitor_bus = vendor_of(o.vendors, Role::kRecorder);
     deployment.ready_timeout_s = timeout_s;
     const std::vector<std::string> tick_args = {"--ticks", std::to_string(ticks), "--timeout",
                                                 format_number(timeout_s)};
-    const auto add = [&](const std::string& name, Role role, bool with_ticks) {
+    std::vector<std::string> identities;  // per process, for --security
+    const auto add = [&](const std::string& name, Role role, bool with_ticks,
+                         const std::string& id = {}) {
+      identities.push_back(identity_of(role, id));
       ProcessSpec p;
       p.name = name;
       p.role = role;
@@ -165,7 +241,7 @@ int run_deploy(const DeployOptions& o) {
     for (agents::AgentNodeConfig a : perception.agents) {
       a.scenario = scenario;
       write_config(dir / (a.agent_id + ".yaml"), a, "agent " + a.agent_id);
-      add(a.agent_id, Role::kAgent, true);
+      add(a.agent_id, Role::kAgent, true, a.agent_id);
     }
     for (fusion::FusionNodeConfig f : perception.fusions) {
       if (o.wall_time) f.wait_for.clear();
@@ -183,7 +259,7 @@ int run_deploy(const DeployOptions& o) {
       p.scenario = scenario;
       if (o.wall_time) p.wait_for.clear();
       write_config(dir / (p.node_name + ".yaml"), p, "planner of " + p.ego_id);
-      add(p.node_name, Role::kPlanner, true);
+      add(p.node_name, Role::kPlanner, true, p.ego_id);
       lock_step.push_back(p.node_name);
     }
     if (o.wall_time) {
@@ -210,6 +286,31 @@ int run_deploy(const DeployOptions& o) {
     write_config(dir / "world.yaml", world, "the world, in lock-step with every node");
     add("world", Role::kWorld, false);
 
+    // DDS Security: every process, and the launcher, with its identity's files.
+    const fs::path pki = o.security.empty() ? fs::path() : fs::absolute(o.security);
+    if (!o.security.empty()) {
+      std::set<std::string> needed(identities.begin(), identities.end());
+      needed.insert(identity_of(Role::kRecorder, {}));  // the launcher
+      require_pki(pki, needed);
+    }
+    const auto secured = [&](bus::DdsConfig profile, const std::string& identity) {
+      if (!o.security.empty()) profile.security = pki_files(pki, identity);
+      return profile;
+    };
+    if (!o.netns && !o.security.empty()) {
+      // On loopback (the launcher's --loopback applies on top of these profiles).
+      bus::DdsConfig profile;
+      profile.domain_id = domain;
+      deployment.dds = "dds_launcher.yaml";
+      write_config(dir / deployment.dds, secured(profile, identity_of(Role::kRecorder, {})),
+                   "the launcher's DDS profile (security)");
+      for (std::size_t i = 0; i < deployment.processes.size(); ++i) {
+        ProcessSpec& p = deployment.processes[i];
+        p.dds = "dds_" + p.name + ".yaml";
+        write_config(dir / p.dds, secured(profile, identities[i]),
+                     "the DDS profile of " + p.name + " (security: " + identities[i] + ")");
+      }
+    }
     if (o.netns) {
       // One network namespace per process (deploy/netns/rig.sh PLAN): unicast peers.
       if (deployment.processes.size() > kRigMaxProcesses)
@@ -225,13 +326,14 @@ int run_deploy(const DeployOptions& o) {
            << "bridge " << kRigBridge << " " << bridge_address << "/" << kRigPrefix << "\n";
       deployment.loopback = false;
       deployment.dds = "dds_launcher.yaml";
-      write_config(dir / deployment.dds, rig_profile(domain, peers, bridge_address),
+      write_config(dir / deployment.dds,
+                   secured(rig_profile(domain, peers, bridge_address), identity_of(Role::kRecorder, {})),
                    "the launcher's DDS profile on the rig's bridge");
       for (std::size_t i = 0; i < deployment.processes.size(); ++i) {
         ProcessSpec& p = deployment.processes[i];
         p.net_namespace = "cr-" + p.name;
         p.dds = "dds_" + p.name + ".yaml";
-        write_config(dir / p.dds, rig_profile(domain, peers, peers[i + 1]),
+        write_config(dir / p.dds, secured(rig_profile(domain, peers, peers[i + 1]), identities[i]),
                      "the DDS profile of " + p.name + " in its namespace");
         plan << "ns " << p.net_namespace << " " << peers[i + 1] << "/" << kRigPrefix << "\n";
       }
@@ -257,7 +359,8 @@ int run_deploy(const DeployOptions& o) {
               << deployment.processes.size() << " processes on " << o.vendors << ", domain "
               << domain << ", " << ticks
               << (o.wall_time ? " ticks in wall time" : " ticks in lock-step")
-              << (o.netns ? ", one network namespace each" : "") << "\nrun and score it:\n  "
+              << (o.netns ? ", one network namespace each" : "")
+              << (o.security.empty() ? "" : ", DDS Security on") << "\nrun and score it:\n  "
               << launch << "\n  " << score << "\n";
   } catch (const config::ConfigError& e) {
     std::cerr << "cooperrisk deploy: " << e.what() << "\n";
@@ -297,6 +400,9 @@ void add_deploy_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--netns", o->netns,
                 "one network namespace per process, unicast peers, multicast off: DIR/netns.tsv "
                 "for deploy/netns/rig.sh");
+  cmd->add_option("--security", o->security,
+                  "DDS Security with the PKI in this directory (deploy/security/make_pki.sh; "
+                  "deploy names the identities it lacks)");
   cmd->add_flag("--wall-time", o->wall_time,
                 "10 Hz on the system clock, no lock-step (the nodes use what has arrived); "
                 "the launcher stops all duration_s + 10 s after every process is ready");

@@ -212,7 +212,7 @@ void Launcher::open_monitor() {
         while (tick_written_ns_.size() > 600) tick_written_ns_.erase(tick_written_ns_.begin());
       }));
   plan_sub_.push_back(bus_->subscribe<msg::Plan>(
-      "v2x/plan", bus::QoS::reliable(200), [this](const msg::Plan& plan, const bus::SampleInfo& info) {
+      "v2x/plan", bus::QoS::reliable(200).in_partition(bus::kAnyPartition), [this](const msg::Plan& plan, const bus::SampleInfo& info) {
         const char* status = plan.status == msg::PlanStatus::kOk         ? "ok"
                              : plan.status == msg::PlanStatus::kFallback ? "fallback"
                                                                          : "failed";

@@ -47,9 +47,14 @@ AgentNode::AgentNode(bus::Bus& bus, const AgentNodeConfig& config,
       lidar_config_(),
       lidar_(sim::LidarConfig{}),
       link_(config.link),
-      info_pub_(bus.advertise<msg::AgentInfo>("v2x/agent_info", bus::QoS::latched())),
-      detections_pub_(bus.advertise<msg::DetectionFrame>("v2x/detections", frame_qos())),
-      ego_pub_(bus.advertise<msg::DetectionFrame>("v2x/ego_detections", frame_qos())),
+      // In the partition of this agent's id: DDS Security permissions grant each
+      // agent only its own (docs/security.md).
+      info_pub_(bus.advertise<msg::AgentInfo>("v2x/agent_info",
+                                              bus::QoS::latched().in_partition(config.agent_id))),
+      detections_pub_(bus.advertise<msg::DetectionFrame>(
+          "v2x/detections", frame_qos().in_partition(config.agent_id))),
+      ego_pub_(bus.advertise<msg::DetectionFrame>("v2x/ego_detections",
+                                                  frame_qos().in_partition(config.agent_id))),
       status_pub_(bus.advertise<msg::Status>("v2x/status", bus::QoS::reliable())),
       truth_sub_(bus.subscribe<msg::GroundTruth>(
           "v2x/ground_truth", bus::QoS::reliable(),

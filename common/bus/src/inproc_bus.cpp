@@ -58,14 +58,15 @@ void keep(std::deque<Sample>& history, Sample sample, const QoS& qos) {
   history.push_back(std::move(sample));
 }
 
-// DDS request/offered compatibility (reliability, durability, deadline).
+// DDS request/offered compatibility (reliability, durability, deadline) and the
+// partition match.
 bool compatible(const QoS& offered, const QoS& requested) {
   if (offered.reliability < requested.reliability) return false;
   if (offered.durability < requested.durability) return false;
   const bool offered_inf = offered.deadline_s <= 0;
   const bool requested_inf = requested.deadline_s <= 0;
   if (!requested_inf && (offered_inf || offered.deadline_s > requested.deadline_s)) return false;
-  return true;
+  return partitions_match(offered.partition, requested.partition);
 }
 
 }  // namespace

@@ -63,6 +63,10 @@ bus::DdsConfig load_dds_config(const NodeOptions& options) {
     dds.peers = loop.peers;
   }
   if (options.domain) dds.domain_id = *options.domain;
+  const auto beside_profile = [&](std::string_view, std::string& path, std::string_view) {
+    path = path_beside(options.dds_file, path);
+  };
+  dds.security.visit_config(beside_profile);
   return dds;
 }
 

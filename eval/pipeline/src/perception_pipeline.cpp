@@ -142,12 +142,14 @@ PipelineResult run_pipeline(const PipelineSettings& settings) {
         }));
   }
   auto own_sub =
-      bus.subscribe<msg::DetectionFrame>("v2x/ego_detections", bus::QoS::reliable(100),
+      bus.subscribe<msg::DetectionFrame>("v2x/ego_detections",
+                                         bus::QoS::reliable(100).in_partition(bus::kAnyPartition),
                                          [&](const msg::DetectionFrame& d, const bus::SampleInfo&) {
                                            result.own_frames[current.stamp_ns].push_back(d);
                                          });
   auto shared_sub =
-      bus.subscribe<msg::DetectionFrame>("v2x/detections", bus::QoS::reliable(100),
+      bus.subscribe<msg::DetectionFrame>("v2x/detections",
+                                         bus::QoS::reliable(100).in_partition(bus::kAnyPartition),
                                          [&](const msg::DetectionFrame& d, const bus::SampleInfo&) {
                                            result.shared_frames[current.stamp_ns].push_back(d);
                                          });

@@ -136,7 +136,7 @@ PlanningResult run_planning(const PlanningSettings& settings) {
       const PlannerVariant& variant = settings.variants[v];
       const std::string topic = variant_plan_topic(settings.variants, v);
       stage->plan_subs.push_back(bus.subscribe<msg::Plan>(
-          topic, bus::QoS::reliable(100),
+          topic, bus::QoS::reliable(100).in_partition(bus::kAnyPartition),
           [&result, name = variant.name](const msg::Plan& p, const bus::SampleInfo&) {
             result.variants[name].plans_by_ego[p.ego_id].push_back(p);
           }));

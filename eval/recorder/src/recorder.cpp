@@ -5,7 +5,8 @@
 
 namespace cooperrisk::eval {
 
-bus::QoS recorder_qos() { return bus::QoS::reliable(1000); }
+// Every partition: agents and planners publish in the partition of their id.
+bus::QoS recorder_qos() { return bus::QoS::reliable(1000).in_partition(bus::kAnyPartition); }
 
 struct Recorder::State {
   RecordingWriter* writer = nullptr;

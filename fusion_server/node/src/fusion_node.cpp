@@ -120,16 +120,17 @@ FusionNode::FusionNode(bus::Bus& bus, const FusionNodeConfig& config)
           bus.advertise<msg::DetectionFrame>(config.fused_detections_topic, bus::QoS::reliable())),
       status_pub_(bus.advertise<msg::Status>("v2x/status", bus::QoS::reliable())),
       info_sub_(
-          bus.subscribe<msg::AgentInfo>("v2x/agent_info", bus::QoS::latched(),
+          bus.subscribe<msg::AgentInfo>("v2x/agent_info",
+                                        bus::QoS::latched().in_partition(bus::kAnyPartition),
                                         [this](const msg::AgentInfo& info, const bus::SampleInfo&) {
                                           shared_gate_.on_agent_info(info, now_ns_);
                                           ego_gate_.on_agent_info(info, now_ns_);
                                         })),
       shared_sub_(bus.subscribe<msg::DetectionFrame>(
-          "v2x/detections", frame_qos(),
+          "v2x/detections", frame_qos().in_partition(bus::kAnyPartition),
           [this](const msg::DetectionFrame& f, const bus::SampleInfo&) { on_frame(f, false); })),
       ego_sub_(bus.subscribe<msg::DetectionFrame>(
-          "v2x/ego_detections", frame_qos(),
+          "v2x/ego_detections", frame_qos().in_partition(bus::kAnyPartition),
           [this](const msg::DetectionFrame& f, const bus::SampleInfo&) { on_frame(f, true); })),
       truth_sub_(bus.subscribe<msg::GroundTruth>(
           "v2x/ground_truth", bus::QoS::reliable(),

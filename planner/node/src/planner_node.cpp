@@ -76,7 +76,9 @@ PlannerNode::PlannerNode(bus::Bus& bus, const PlannerNodeConfig& config,
       lanes_(lanes),
       preferred_lanes_(std::move(preferred_lanes)),
       mpc_(config.mpc),
-      plan_pub_(bus.advertise<msg::Plan>(config.plan_topic, bus::QoS::latched(1))),
+      // In the partition of the ego's id: permissions grant a planner only its own.
+      plan_pub_(bus.advertise<msg::Plan>(config.plan_topic,
+                                         bus::QoS::latched(1).in_partition(config.ego_id))),
       status_pub_(bus.advertise<msg::Status>("v2x/status", bus::QoS::reliable())),
       map_sub_(bus.subscribe<msg::RiskMap>(
           config.risk_map_topic, bus::QoS::reliable(2),

@@ -71,7 +71,7 @@ WorldNode::WorldNode(bus::Bus& bus, WorldSource& source, WorldNodeConfig config)
               reported_[s.node_name] = std::max(reported_[s.node_name], *tick + 1);
           })),
       plan_sub_(bus.subscribe<msg::Plan>(std::string(msg::MessageTraits<msg::Plan>::default_topic),
-                                         bus::QoS::reliable(),
+                                         bus::QoS::reliable().in_partition(bus::kAnyPartition),
                                          [this](const msg::Plan& p, const bus::SampleInfo&) {
                                            ++counters_.plans_received;
                                            plans_[p.ego_id] = p;

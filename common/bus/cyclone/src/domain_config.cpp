@@ -42,6 +42,36 @@ bool is_ipv4_address(const std::string& text) {
 
 std::string bytes(std::uint64_t n) { return std::to_string(n) + "B"; }
 
+// One builtin plugin: the library Debian installs beside libddsc (found by CMake:
+// COOPERRISK_CYCLONE_SECURITY_DIR), else the bare name on the library path.
+std::string plugin_library(std::string_view name, std::string_view init, std::string_view finalize) {
+  const std::string dir = COOPERRISK_CYCLONE_SECURITY_DIR;
+  const std::string path = dir.empty() ? std::string(name) : dir + "/lib" + std::string(name) + ".so";
+  return "<Library path=\"" + xml_escape(path) + "\" initFunction=\"" + std::string(init) +
+         "\" finalizeFunction=\"" + std::string(finalize) + "\"/>";
+}
+
+std::string file_uri(const std::string& path) { return "file:" + xml_escape(path); }
+
+// The DDS Security section (docs/security.md); files checked and made absolute.
+std::string security_xml(const DdsSecurityConfig& security) {
+  const DdsSecurityConfig files = checked_security_files(security);
+  std::string xml = "<Security><Authentication>";
+  xml += plugin_library("dds_security_auth", "init_authentication", "finalize_authentication");
+  xml += "<IdentityCertificate>" + file_uri(files.identity_certificate) + "</IdentityCertificate>";
+  xml += "<IdentityCA>" + file_uri(files.identity_ca) + "</IdentityCA>";
+  xml += "<PrivateKey>" + file_uri(files.private_key) + "</PrivateKey>";
+  xml += "</Authentication><AccessControl>";
+  xml += plugin_library("dds_security_ac", "init_access_control", "finalize_access_control");
+  xml += "<Governance>" + file_uri(files.governance) + "</Governance>";
+  xml += "<PermissionsCA>" + file_uri(files.permissions_ca) + "</PermissionsCA>";
+  xml += "<Permissions>" + file_uri(files.permissions) + "</Permissions>";
+  xml += "</AccessControl><Cryptographic>";
+  xml += plugin_library("dds_security_crypto", "init_crypto", "finalize_crypto");
+  xml += "</Cryptographic></Security>";
+  return xml;
+}
+
 }  // namespace
 
 std::string make_domain_xml(const DdsConfig& config, const DomainTuning& tuning) {
@@ -88,7 +118,9 @@ std::string make_domain_xml(const DdsConfig& config, const DomainTuning& tuning)
   // notices that a Cyclone reader was deleted (measured: its writer's matched count
   // stays 1 until the whole participant goes).
   xml += "<GenerateKeyhash>true</GenerateKeyhash>";
-  xml += "</Internal></Domain></CycloneDDS>";
+  xml += "</Internal>";
+  if (config.security.enabled()) xml += security_xml(config.security);
+  xml += "</Domain></CycloneDDS>";
   return xml;
 }
 

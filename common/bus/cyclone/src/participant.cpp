@@ -1,6 +1,7 @@
 #include "participant.hpp"
 
 #include <stdexcept>
+#include <vector>
 
 #include "cooperrisk/bus/bus.hpp"
 #include "domain_config.hpp"
@@ -44,6 +45,42 @@ dds_entity_t Participant::topic(const std::string& name, msg::MessageType type) 
   const dds_entity_t handle = topic.get();
   topics_.emplace(name, Topic{std::move(topic), type});
   return handle;
+}
+
+namespace {
+
+// Partitions are publisher / subscriber QoS in Cyclone: a writer's own partition
+// setting is not applied, so each partition gets its own parent entity.
+dds_entity_t partition_parent(dds_entity_t participant, const std::string& partition,
+                              std::map<std::string, Entity>& parents, bool publisher) {
+  if (partition.empty()) return participant;
+  auto& parent = parents[partition];
+  if (!parent) {
+    QosPtr qos(dds_create_qos());
+    if (!qos) throw std::runtime_error("Cyclone DDS: dds_create_qos failed: out of memory");
+    const std::vector<std::string> names = dds_partitions(partition);
+    std::vector<const char*> pointers;
+    for (const auto& name : names) pointers.push_back(name.c_str());
+    dds_qset_partition(qos.get(), static_cast<std::uint32_t>(pointers.size()), pointers.data());
+    const std::string what = std::string(publisher ? "dds_create_publisher" : "dds_create_subscriber") +
+                             "(partition \"" + partition + "\")";
+    parent = Entity(check_entity(publisher ? dds_create_publisher(participant, qos.get(), nullptr)
+                                           : dds_create_subscriber(participant, qos.get(), nullptr),
+                                 what));
+  }
+  return parent.get();
+}
+
+}  // namespace
+
+dds_entity_t Participant::publisher(const std::string& partition) {
+  std::lock_guard lock(topics_mutex_);
+  return partition_parent(participant_.get(), partition, publishers_, true);
+}
+
+dds_entity_t Participant::subscriber(const std::string& partition) {
+  std::lock_guard lock(topics_mutex_);
+  return partition_parent(participant_.get(), partition, subscribers_, false);
 }
 
 }  // namespace cooperrisk::bus::cyclone

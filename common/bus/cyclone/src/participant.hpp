@@ -35,6 +35,12 @@ class Participant {
   /// name is already used with another type, or when Cyclone refuses the topic.
   dds_entity_t topic(const std::string& name, msg::MessageType type);
 
+  /// The parent of writers / readers in DDS partition `partition`: the participant
+  /// for the default partition (""), else a publisher / subscriber of that
+  /// partition created on first use. Thread-safe.
+  dds_entity_t publisher(const std::string& partition);
+  dds_entity_t subscriber(const std::string& partition);
+
  private:
   struct Topic {
     Entity entity;
@@ -44,8 +50,10 @@ class Participant {
   DdsConfig config_;
   DomainLease domain_;  // declared first: released after the participant is deleted
   Entity participant_;
-  std::mutex topics_mutex_;
+  std::mutex topics_mutex_;  // guards the three maps
   std::map<std::string, Topic> topics_;  // deleted before the participant
+  std::map<std::string, Entity> publishers_;   // by partition
+  std::map<std::string, Entity> subscribers_;  // by partition
 };
 
 }  // namespace cooperrisk::bus::cyclone

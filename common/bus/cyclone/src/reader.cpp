@@ -40,7 +40,7 @@ Reader::Reader(std::shared_ptr<Participant> participant, std::shared_ptr<detail:
   // The listener is attached at creation, so nothing that arrives (historical
   // TRANSIENT_LOCAL data included) goes unnoticed. The reader copies the listener.
   const dds_entity_t handle =
-      dds_create_reader(participant_->handle(), topic, qos.get(), listener.get());
+      dds_create_reader(participant_->subscriber(spec.qos.partition), topic, qos.get(), listener.get());
   reader_ = Entity(check_entity(
       handle, "dds_create_reader(\"" + spec.topic + "\", " + to_string(spec.qos) + ")"));
   handle_.store(handle, std::memory_order_release);

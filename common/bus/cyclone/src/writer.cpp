@@ -32,7 +32,8 @@ Writer::Writer(std::shared_ptr<Participant> participant, const detail::TopicSpec
   const dds_entity_t topic = participant_->topic(spec.topic, spec.type);
   const QosPtr qos = make_endpoint_qos(spec.qos, participant_->config());
   writer_ = Entity(
-      check_entity(dds_create_writer(participant_->handle(), topic, qos.get(), nullptr),
+      check_entity(dds_create_writer(participant_->publisher(spec.qos.partition), topic,
+                                     qos.get(), nullptr),
                    "dds_create_writer(\"" + spec.topic + "\", " + to_string(spec.qos) + ")"));
 }
 

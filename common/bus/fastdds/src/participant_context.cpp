@@ -21,15 +21,48 @@ ParticipantContext::ParticipantContext(const DdsConfig& config, const std::strin
   if (participant_ == nullptr) {
     throw std::runtime_error("Fast DDS bus: cannot create a participant on domain " +
                              std::to_string(config.domain_id) + " for '" + qos.name().to_string() +
-                             "' (transport or interface setup refused)");
+                             "' (transport, interface or DDS Security setup refused; Fast DDS logs the reason)");
   }
-  publisher_ = participant_->create_publisher(participant_->get_default_publisher_qos());
-  subscriber_ = participant_->create_subscriber(participant_->get_default_subscriber_qos());
-  if (publisher_ == nullptr || subscriber_ == nullptr) {
+  try {
+    (void)publisher();
+    (void)subscriber();
+  } catch (...) {
     participant_->delete_contained_entities();
     factory->delete_participant(participant_);
-    throw std::runtime_error("Fast DDS bus: cannot create the publisher/subscriber");
+    throw;
   }
+}
+
+dds::Publisher& ParticipantContext::publisher(const std::string& partition) {
+  std::lock_guard lock(mutex_);
+  auto& publisher = publishers_[partition];
+  if (publisher == nullptr) {
+    dds::PublisherQos qos = participant_->get_default_publisher_qos();
+    for (const auto& name : dds_partitions(partition)) qos.partition().push_back(name.c_str());
+    publisher = participant_->create_publisher(qos);
+    if (publisher == nullptr) {
+      publishers_.erase(partition);
+      throw std::runtime_error("Fast DDS bus: cannot create a publisher in partition '" +
+                               partition + "'");
+    }
+  }
+  return *publisher;
+}
+
+dds::Subscriber& ParticipantContext::subscriber(const std::string& partition) {
+  std::lock_guard lock(mutex_);
+  auto& subscriber = subscribers_[partition];
+  if (subscriber == nullptr) {
+    dds::SubscriberQos qos = participant_->get_default_subscriber_qos();
+    for (const auto& name : dds_partitions(partition)) qos.partition().push_back(name.c_str());
+    subscriber = participant_->create_subscriber(qos);
+    if (subscriber == nullptr) {
+      subscribers_.erase(partition);
+      throw std::runtime_error("Fast DDS bus: cannot create a subscriber in partition '" +
+                               partition + "'");
+    }
+  }
+  return *subscriber;
 }
 
 ParticipantContext::~ParticipantContext() {

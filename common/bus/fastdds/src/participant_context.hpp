@@ -23,8 +23,8 @@ namespace cooperrisk::bus::fastdds {
 
 class ParticipantContext {
  public:
-  /// Creates the participant (see participant_setup.hpp), its publisher and
-  /// subscriber. Throws std::runtime_error naming what Fast DDS refused.
+  /// Creates the participant (see participant_setup.hpp) and the publisher and
+  /// subscriber of the default partition. Throws std::runtime_error naming what Fast DDS refused.
   ParticipantContext(const DdsConfig& config, const std::string& node_name);
   /// Deletes every contained entity, then the participant.
   ~ParticipantContext();
@@ -37,8 +37,11 @@ class ParticipantContext {
   [[nodiscard]] eprosima::fastdds::dds::Topic* topic(const detail::TopicSpec& spec);
 
   [[nodiscard]] eprosima::fastdds::dds::DomainParticipant& participant() { return *participant_; }
-  [[nodiscard]] eprosima::fastdds::dds::Publisher& publisher() { return *publisher_; }
-  [[nodiscard]] eprosima::fastdds::dds::Subscriber& subscriber() { return *subscriber_; }
+  /// The publisher / subscriber of DDS partition `partition` ("" = default),
+  /// created on first use (Fast DDS sets partitions per publisher and subscriber,
+  /// not per writer and reader). Thread-safe; they live as long as the context.
+  [[nodiscard]] eprosima::fastdds::dds::Publisher& publisher(const std::string& partition = {});
+  [[nodiscard]] eprosima::fastdds::dds::Subscriber& subscriber(const std::string& partition = {});
   [[nodiscard]] detail::ReadySet& ready_set() { return ready_set_; }
   [[nodiscard]] const DdsConfig& config() const { return config_; }
 
@@ -56,13 +59,13 @@ class ParticipantContext {
  private:
   DdsConfig config_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
-  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
-  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   detail::ReadySet ready_set_;
   std::shared_mutex delivery_mutex_;
   bool bus_alive_ = true;  // guarded by delivery_mutex_
 
-  std::mutex mutex_;  // guards the two maps
+  std::mutex mutex_;  // guards the maps
+  std::map<std::string, eprosima::fastdds::dds::Publisher*> publishers_;    // by partition
+  std::map<std::string, eprosima::fastdds::dds::Subscriber*> subscribers_;  // by partition
   std::set<msg::MessageType> registered_types_;
   std::map<std::string, std::pair<msg::MessageType, eprosima::fastdds::dds::Topic*>> topics_;
 };

@@ -40,6 +40,27 @@ Locator_t udpv4_locator(const std::string& address, std::uint32_t port) {
   return locator;
 }
 
+// The builtin plugins of the DDS Security specification, configured by participant
+// properties (docs/security.md).
+void add_security_properties(const DdsSecurityConfig& security, dds::DomainParticipantQos& qos) {
+  const DdsSecurityConfig files = checked_security_files(security);
+  auto& properties = qos.properties().properties();
+  const auto set = [&](const std::string& name, const std::string& value) {
+    properties.emplace_back(name, value);
+  };
+  // Fast DDS 2.9 reads "file://PATH" only (measured: "file:/abs" is an unsupported URI).
+  const auto file = [](const std::string& path) { return "file://" + path; };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", file(files.identity_ca));
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(files.identity_certificate));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", file(files.private_key));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(files.permissions_ca));
+  set("dds.sec.access.builtin.Access-Permissions.governance", file(files.governance));
+  set("dds.sec.access.builtin.Access-Permissions.permissions", file(files.permissions));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 }  // namespace
 
 std::string interface_ipv4(const std::string& name_or_address) {
@@ -98,6 +119,8 @@ dds::DomainParticipantQos make_participant_qos(const DdsConfig& config,
     shm->segment_size(config.shared_memory_segment_bytes);
     base.transport().user_transports.push_back(shm);
   }
+
+  if (config.security.enabled()) add_security_properties(config.security, base);
 
   auto& builtin = base.wire_protocol().builtin;
   const auto& ports = base.wire_protocol().port;

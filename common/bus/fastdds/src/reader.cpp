@@ -34,8 +34,12 @@ class FastDdsReader final : public detail::ErasedReader,
  public:
   FastDdsReader(std::shared_ptr<ParticipantContext> context, const detail::TopicSpec& spec,
                 detail::ErasedCallback callback, Bus& bus)
-      : context_(std::move(context)), spec_(spec), callback_(std::move(callback)), bus_(bus) {
-    dds::Subscriber& subscriber = context_->subscriber();
+      : context_(std::move(context)),
+        subscriber_(&context_->subscriber(spec.qos.partition)),
+        spec_(spec),
+        callback_(std::move(callback)),
+        bus_(bus) {
+    dds::Subscriber& subscriber = *subscriber_;
     const dds::DataReaderQos qos =
         to_reader_qos(spec.qos, WireOf<T>::isKeyDefined(), subscriber.get_default_datareader_qos());
     const dds::StatusMask mask = dds::StatusMask::data_available()
@@ -57,7 +61,7 @@ class FastDdsReader final : public detail::ErasedReader,
       *destroyed_flag_ = true;  // destroyed by its own callback inside drain()
     }
     // Delete the DDS reader before leaving the ready set: no notify can follow.
-    context_->subscriber().delete_datareader(reader_);
+    subscriber_->delete_datareader(reader_);
     context_->ready_set().remove(this);
   }
   FastDdsReader(const FastDdsReader&) = delete;
@@ -158,6 +162,7 @@ class FastDdsReader final : public detail::ErasedReader,
   }
 
   std::shared_ptr<ParticipantContext> context_;
+  dds::Subscriber* subscriber_;  // of the reader's partition; owned by context_
   detail::TopicSpec spec_;
   detail::ErasedCallback callback_;
   Bus& bus_;  // alive while we deliver: inside spin_once(), or checked (receive thread)

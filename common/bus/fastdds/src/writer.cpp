@@ -21,8 +21,8 @@ template <msg::Message T>
 class FastDdsWriter final : public detail::ErasedWriter {
  public:
   FastDdsWriter(std::shared_ptr<ParticipantContext> context, const detail::TopicSpec& spec)
-      : context_(std::move(context)) {
-    dds::Publisher& publisher = context_->publisher();
+      : context_(std::move(context)), publisher_(&context_->publisher(spec.qos.partition)) {
+    dds::Publisher& publisher = *publisher_;
     const dds::DataWriterQos qos =
         to_writer_qos(spec.qos, WireOf<T>::isKeyDefined(), context_->config(),
                       publisher.get_default_datawriter_qos());
@@ -33,7 +33,7 @@ class FastDdsWriter final : public detail::ErasedWriter {
     }
   }
 
-  ~FastDdsWriter() override { context_->publisher().delete_datawriter(writer_); }
+  ~FastDdsWriter() override { publisher_->delete_datawriter(writer_); }
   FastDdsWriter(const FastDdsWriter&) = delete;
   FastDdsWriter& operator=(const FastDdsWriter&) = delete;
 
@@ -69,6 +69,7 @@ class FastDdsWriter final : public detail::ErasedWriter {
 
  private:
   std::shared_ptr<ParticipantContext> context_;
+  dds::Publisher* publisher_;  // of the writer's partition; owned by context_
   dds::DataWriter* writer_ = nullptr;
   std::atomic<std::uint64_t> published_{0};
   std::atomic<std::uint64_t> failed_{0};

@@ -10,6 +10,41 @@
 
 namespace cooperrisk::bus {
 
+/// DDS Security of one participant: the standard plugins of both vendors
+/// (authentication PKI-DH, access control, AES-GCM-GMAC cryptography) with the
+/// files deploy/security/make_pki.sh writes. All empty = security off; when one is
+/// set, all six must be. See docs/security.md.
+struct DdsSecurityConfig {
+  std::string identity_ca;           ///< PEM certificate of the identity CA
+  std::string identity_certificate;  ///< PEM certificate of this participant
+  std::string private_key;           ///< PEM private key of this participant
+  std::string permissions_ca;        ///< PEM certificate of the permissions CA
+  std::string governance;            ///< governance document signed by the permissions CA (S/MIME)
+  std::string permissions;           ///< this identity's permissions, signed (S/MIME)
+
+  [[nodiscard]] bool enabled() const {
+    return !identity_ca.empty() || !identity_certificate.empty() || !private_key.empty() ||
+           !permissions_ca.empty() || !governance.empty() || !permissions.empty();
+  }
+
+  template <class V>
+  void visit_config(V& v) {
+    v("identity_ca", identity_ca, "identity CA certificate (PEM file); all six empty = security off");
+    v("identity_certificate", identity_certificate, "this participant's certificate (PEM file)");
+    v("private_key", private_key, "this participant's private key (PEM file)");
+    v("permissions_ca", permissions_ca, "permissions CA certificate (PEM file)");
+    v("governance", governance, "signed governance document (S/MIME file)");
+    v("permissions", permissions, "this identity's signed permissions (S/MIME file)");
+  }
+};
+
+/// Throws std::runtime_error when security is partly configured or a file cannot
+/// be read, naming the key ("dds.security.private_key") and the path. Returns the
+/// files as absolute paths (the vendors resolve relative ones against their own
+/// working directory). Called by both DDS buses before creating a participant.
+/// (Relative paths in a `--dds` file are taken relative to that file.)
+[[nodiscard]] DdsSecurityConfig checked_security_files(const DdsSecurityConfig& security);
+
 struct DdsConfig {
   /// DDS domain id; processes talk only within one domain.
   std::uint32_t domain_id = 0;
@@ -36,6 +71,8 @@ struct DdsConfig {
   double reliable_write_timeout_s = 1.0;
   /// Participant name shown by DDS tools; defaults to the node name when empty.
   std::string participant_name;
+  /// DDS Security; off unless its files are set.
+  DdsSecurityConfig security;
 
   template <class V>
   void visit_config(V& v) {
@@ -48,6 +85,7 @@ struct DdsConfig {
     v("shared_memory_segment_bytes", shared_memory_segment_bytes, "Fast DDS SHM segment size");
     v("reliable_write_timeout_s", reliable_write_timeout_s, "max blocking time of a reliable write");
     v("participant_name", participant_name, "DDS participant name; empty = node name");
+    v("security", security, "DDS Security (authentication, access control, encryption)");
   }
 };
 
