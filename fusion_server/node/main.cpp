@@ -8,6 +8,7 @@
 #include "cooperrisk/cli/node_process.hpp"
 #include "cooperrisk/core/config.hpp"
 #include "cooperrisk/fusion/fusion_node.hpp"
+#include "cooperrisk/sim/scenario.hpp"
 
 int main(int argc, char** argv) {
   using namespace cooperrisk;
@@ -41,21 +42,32 @@ int main(int argc, char** argv) {
     if (!mode.empty()) config::load_string_into(config, "mode: " + mode, "--mode");
     if (!egos.empty()) config.egos = egos;
     if (!wait_for.empty()) config.wait_for = wait_for;
+    config.scenario = cli::path_beside(options.config_file, config.scenario);
     if (print_config) {
       std::cout << config::to_yaml(config);
       return cli::kExitOk;
     }
+    // The scenario's buildings block views in the plausibility check.
+    const auto view_blockers = [&] {
+      if (config.scenario.empty()) return std::vector<geometry::Polygon>{};
+      const auto scenario = config::load_file<sim::ScenarioConfig>(config.scenario);
+      std::string error;
+      const auto site = sim::scenario_site(scenario, &error);
+      if (!site) throw std::invalid_argument("scenario " + config.scenario + ": " + error);
+      return fusion::view_blockers_of(site->occluders);
+    };
     const bus::DdsConfig dds = cli::load_dds_config(options);
     SystemClock clock;
     if (options.check_config) {
       bus::InProcessBus probe(clock);  // the node's own checks, without a network
-      cli::naming_source(source, [&] { fusion::FusionNode check(probe, config); });
+      cli::naming_source(source, [&] { fusion::FusionNode check(probe, config, view_blockers()); });
       cli::report_config_ok(kProgram, options);
       return cli::kExitOk;
     }
     auto bus = cli::make_node_bus(options, dds, config.node_name, clock);
-    const auto node = cli::naming_source(
-        source, [&] { return std::make_unique<fusion::FusionNode>(*bus, config); });
+    const auto node = cli::naming_source(source, [&] {
+      return std::make_unique<fusion::FusionNode>(*bus, config, view_blockers());
+    });
     cli::report_ready(kProgram, config.node_name, options, dds);
     while (stop.keep_running() && (ticks == 0 || node->counters().ticks < ticks)) {
       bus->spin_once(std::chrono::milliseconds(10));

@@ -19,3 +19,6 @@ if(COOPERRISK_BUILD_BENCHMARKS)
   add_test(NAME bench_fusion_smoke COMMAND cooperrisk_fusion_bench --benchmark_min_time=0.01)
   set_tests_properties(bench_fusion_smoke PROPERTIES LABELS unit)
 endif()
+cooperrisk_add_gtest(fusion_plausibility_test
+                     SOURCES ${CMAKE_CURRENT_LIST_DIR}/plausibility_test.cpp
+                     LIBRARIES cooperrisk_fusion LABELS unit)

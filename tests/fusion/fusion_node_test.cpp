@@ -121,6 +121,74 @@ TEST_F(NodeFixture, TheEgoAndARoadsideUnitSeeingOneCarFuseToOneBoxInTheEgoFrame)
   EXPECT_NEAR(views.back().objects[0].box.y_m, 0.0, 0.05);
 }
 
+// Plausibility: cav2 (at (0, 40)) claims a car at world (30, 20); rsu2 at (40, 0), 22 m
+// from it with a clear view, reports nothing there: the claim is flagged, its score
+// scaled by flagged_score_factor (0.9 x 0.5), and counted for cav2 on v2x/status. When
+// rsu2 sees the car too, the claim keeps its score.
+TEST_F(NodeFixture, AClaimAnotherAgentClearlyContradictsIsDownWeightedAndCounted) {
+  FusionNodeConfig c;
+  c.plausibility.flagged_score_factor = 0.5;
+  FusionNode node(bus, c);
+  auto info_pub = bus.advertise<msg::AgentInfo>("v2x/agent_info", bus::QoS::latched(1));
+  for (const auto& [id, kind] : {std::pair{"cav2", msg::AgentKind::kCav},
+                                 std::pair{"rsu2", msg::AgentKind::kRsu}}) {
+    msg::AgentInfo info;
+    info.agent_id = id;
+    info.kind = kind;
+    info.sensor_range_m = 100.0;
+    info_pub.publish(info);
+  }
+  const auto shared_at = [this](const std::string& agent, std::uint64_t frame, double x, double y,
+                                std::vector<msg::Detection> world_detections) {
+    msg::DetectionFrame f;
+    f.agent_id = agent;
+    f.sequence_number = static_cast<std::uint32_t>(frame);
+    f.capture_stamp_ns = f.publish_stamp_ns = static_cast<std::int64_t>(frame) * kTick;
+    f.sensor_pose = {x, y, 1.9, 0.0, 0.0, 0.0};
+    for (auto& d : world_detections) {
+      d.box.x_m -= x;
+      d.box.y_m -= y;
+    }
+    f.detections = std::move(world_detections);
+    shared_pub.publish(f);
+  };
+  const auto run = [&](std::uint64_t first, bool rsu_sees_it) {
+    for (std::uint64_t k = first; k < first + 3; ++k) {
+      publish_truth(k);
+      drain();
+      publish_ego(k, {});
+      shared_at("cav2", k, 0.0, 40.0, {car_at(30.0, 20.0, 0.9F)});
+      shared_at("rsu2", k, 40.0, 0.0,
+                rsu_sees_it ? std::vector{car_at(30.5, 20.5, 0.9F)} : std::vector<msg::Detection>{});
+      drain();
+    }
+  };
+  const auto ghost_score = [this]() -> std::optional<float> {
+    // cav1 at (10, 0) heading +y: world (30, 20) is 20 m ahead, 20 m to the right.
+    for (const msg::Detection& d : fused.back().detections) {
+      if (std::abs(d.box.x_m - 20.0) < 1.0 && std::abs(d.box.y_m + 20.0) < 1.0) return d.score;
+    }
+    return std::nullopt;
+  };
+  run(0, false);
+  ASSERT_FALSE(fused.empty());
+  ASSERT_TRUE(ghost_score());
+  EXPECT_FLOAT_EQ(*ghost_score(), 0.45F);
+  ASSERT_FALSE(reports.empty());
+  EXPECT_GE(counter(reports.back(), "plausibility.flagged").value_or(0), 1U);
+  EXPECT_EQ(counter(reports.back(), "plausibility.flagged"),
+            counter(reports.back(), "plausibility.flagged.cav2"));
+  EXPECT_FALSE(counter(reports.back(), "plausibility.flagged.rsu2"));
+  const std::uint64_t flagged_before = counter(reports.back(), "plausibility.flagged").value_or(0);
+
+  run(10, true);
+  ASSERT_TRUE(ghost_score());
+  EXPECT_FLOAT_EQ(*ghost_score(), 0.9F);
+  // Only the first tick of this run, which still fuses the previous frames, flagged.
+  EXPECT_EQ(counter(reports.back(), "plausibility.flagged").value_or(0), flagged_before + 1);
+  EXPECT_GT(counter(reports.back(), "plausibility.witnessed").value_or(0), 0U);
+}
+
 TEST_F(NodeFixture, SingleModeFusesOnlyTheEgosOwnFrame) {
   FusionNodeConfig c;
   c.mode = PerceptionMode::kSingle;

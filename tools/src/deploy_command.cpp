@@ -244,6 +244,7 @@ int run_deploy(const DeployOptions& o) {
       add(a.agent_id, Role::kAgent, true, a.agent_id);
     }
     for (fusion::FusionNodeConfig f : perception.fusions) {
+      f.scenario = scenario;  // its buildings block views in the plausibility check
       if (o.wall_time) f.wait_for.clear();
       write_config(dir / (f.node_name + ".yaml"), f, "the fusion server");
       add(f.node_name, Role::kFusionServer, true);

@@ -26,6 +26,7 @@ void validate(const RunConfig& c) {
                                 std::to_string(c.snapshot_time_s));
   if (c.closed_loop && !c.planning)
     throw std::invalid_argument("closed_loop: needs planning: true (the CAVs drive the plans)");
+  if (auto e = fusion::validate(c.plausibility)) throw std::invalid_argument(*e);
   const std::vector<std::string> names = prediction::predictor_names();
   if (std::find(names.begin(), names.end(), c.predictor) == names.end()) {
     std::string known;
@@ -60,6 +61,7 @@ PlanningSettings planning_settings(const RunConfig& c, sim::ScenarioConfig scena
   s.pipeline.bus = c.bus;
   s.pipeline.dds = bus::loopback_dds_config(dds_domain);
   s.perception = c.perception;
+  s.plausibility = c.plausibility;
   s.snapshot_time_s = c.snapshot_time_s;
   s.predictor = c.predictor;
   s.risk = c.risk;

@@ -86,6 +86,7 @@ PipelineNodeConfigs pipeline_node_configs(const PipelineSettings& settings,
   nodes.world.closed_loop = settings.closed_loop;
   for (FusionNodeConfig f : settings.fusions) {
     f.wait_for = agent_ids;
+    f.scenario = settings.scenario_file;  // its buildings block views (plausibility)
     nodes.world.lock_step_nodes.push_back(f.node_name);
     nodes.fusions.push_back(std::move(f));
   }
@@ -117,8 +118,13 @@ PipelineResult run_pipeline(const PipelineSettings& settings) {
   }
   std::vector<std::unique_ptr<FusionNode>> fusion_nodes;
   sim::WorldNodeConfig world_config = nodes.world;
+  // The buildings block views in fusion's plausibility check (as cooperrisk-fusion
+  // does with its `scenario`).
+  const auto site = sim::scenario_site(scenario, &error);
+  const std::vector<geometry::Polygon> blockers =
+      site ? fusion::view_blockers_of(site->occluders) : std::vector<geometry::Polygon>{};
   for (const FusionNodeConfig& f : nodes.fusions)
-    fusion_nodes.push_back(std::make_unique<FusionNode>(bus, f));
+    fusion_nodes.push_back(std::make_unique<FusionNode>(bus, f, blockers));
   AddedNodes added = settings.add_nodes ? settings.add_nodes(bus, *world) : AddedNodes{};
   for (const std::string& name : added.lock_step_names)
     world_config.lock_step_nodes.push_back(name);

@@ -105,6 +105,7 @@ PipelineSettings planning_pipeline(const PlanningSettings& settings) {
   PipelineSettings pipeline = settings.pipeline;
   FusionNodeConfig fusion;  // the default topics the risk node reads
   fusion.mode = settings.perception;
+  fusion.plausibility = settings.plausibility;
   pipeline.fusions = {fusion};
   if (!pipeline.scenario_file.empty())
     pipeline.scenario = config::load_file<sim::ScenarioConfig>(pipeline.scenario_file);

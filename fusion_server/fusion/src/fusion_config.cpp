@@ -1,19 +1,17 @@
 #include "cooperrisk/fusion/fusion_config.hpp"
 
 #include <cmath>
-#include <sstream>
+
+#include "config_checks.hpp"
 
 namespace cooperrisk::fusion {
 namespace {
 
-// Written so that NaN fails every check.
-bool in_range(double x, double lo, double hi) { return x >= lo && x <= hi; }
-bool positive_finite(double x) { return x > 0.0 && std::isfinite(x); }
+using detail::in_range;
+using detail::positive_finite;
 
 std::string problem(const char* key, double value, const char* expected) {
-  std::ostringstream s;
-  s << "fusion." << key << " = " << value << ", expected " << expected;
-  return s.str();
+  return detail::config_problem("fusion", key, value, expected);
 }
 
 std::optional<std::string> check_range(const EvaluationRange& r) {

@@ -1,19 +1,17 @@
 #include "cooperrisk/fusion/input_gate_config.hpp"
 
 #include <cmath>
-#include <sstream>
+
+#include "config_checks.hpp"
 
 namespace cooperrisk::fusion {
 namespace {
 
-// Written so that NaN fails every check.
-bool positive_finite(double x) { return x > 0.0 && std::isfinite(x); }
-bool non_negative_finite(double x) { return x >= 0.0 && std::isfinite(x); }
+using detail::non_negative_finite;
+using detail::positive_finite;
 
 std::string problem(const char* key, double value, const char* expected) {
-  std::ostringstream s;
-  s << "input_gate." << key << " = " << value << ", expected " << expected;
-  return s.str();
+  return detail::config_problem("input_gate", key, value, expected);
 }
 
 }  // namespace

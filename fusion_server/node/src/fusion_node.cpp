@@ -68,6 +68,7 @@ std::optional<std::string> validate(const FusionNodeConfig& config) {
   if (auto e = validate(config.fusion)) return prefixed("fusion", e);
   if (auto e = validate(config.gate)) return prefixed("gate", e);
   if (auto e = validate(config.tracker)) return prefixed("tracker", e);
+  if (auto e = validate(config.plausibility)) return e;  // already "plausibility.<key>"
   return std::nullopt;
 }
 
@@ -109,12 +110,14 @@ msg::TrackedObject to_tracked_object(const Track& track, const msg::Pose3& ego_p
   return o;
 }
 
-FusionNode::FusionNode(bus::Bus& bus, const FusionNodeConfig& config)
+FusionNode::FusionNode(bus::Bus& bus, const FusionNodeConfig& config,
+                       std::vector<geometry::Polygon> view_blockers)
     : bus_(bus),
       config_(config),
       shared_gate_(
           (validate(config) ? throw std::invalid_argument(*validate(config)) : 0, config.gate)),
       ego_gate_(config.gate),
+      view_blockers_(std::move(view_blockers)),
       objects_pub_(bus.advertise<msg::FusedObjects>(config.fused_objects_topic, views_qos())),
       detections_pub_(
           bus.advertise<msg::DetectionFrame>(config.fused_detections_topic, bus::QoS::reliable())),
@@ -250,6 +253,7 @@ void FusionNode::fuse_tick(const msg::GroundTruth& truth) {
   const auto started = std::chrono::steady_clock::now();
   ++counters_.ticks;
   last_tick_ = truth.frame;
+  if (config_.mode == PerceptionMode::kV2x) check_shared_frames();
   for (const std::string& ego_id : egos_of(truth)) {
     EgoView& view = view_of(ego_id);
     const bool published = config_.mode == PerceptionMode::kGroundTruth
@@ -281,7 +285,15 @@ bool FusionNode::fuse_detected_view(const std::string& ego_id, const msg::Ground
   if (config_.mode == PerceptionMode::kV2x) {
     for (SourceFrame& other : shared_gate_.active_frames(now_ns_)) {
       // The ego's own shared stream is a delayed, noisy copy of its clean frame.
-      if (other.agent_id != ego_id) sources.push_back(std::move(other));
+      if (other.agent_id == ego_id) continue;
+      if (const auto it = implausible_.find(other.agent_id); it != implausible_.end()) {
+        for (std::size_t i = 0; i < other.detections.size() && i < it->second.size(); ++i) {
+          if (it->second[i]) {
+            other.detections[i].score *= static_cast<float>(config_.plausibility.flagged_score_factor);
+          }
+        }
+      }
+      sources.push_back(std::move(other));
     }
   }
   Tracker& tracker = *view.tracker;
@@ -378,6 +390,43 @@ bool FusionNode::fuse_truth_view(const std::string& ego_id, const msg::GroundTru
   return true;
 }
 
+void FusionNode::check_shared_frames() {
+  implausible_.clear();
+  if (!config_.plausibility.enabled) return;
+  const std::vector<SourceFrame> frames = shared_gate_.active_frames(now_ns_);
+  std::map<std::string_view, double> ranges;
+  for (const AgentGateStatus* a : shared_gate_.agents()) {
+    if (a->sensor_range_m) ranges[a->agent_id] = *a->sensor_range_m;
+  }
+  std::vector<PlausibilitySource> sources;
+  for (const SourceFrame& f : frames) {
+    const auto range = ranges.find(f.agent_id);
+    // Without a sensor range (no AgentInfo yet) the agent is no witness (range 0).
+    sources.push_back({&f, range == ranges.end() ? 0.0 : range->second});
+  }
+  const PlausibilityVerdict verdict =
+      check_plausibility(config_.plausibility, sources, view_blockers_);
+  counters_.plausibility_witnessed += verdict.witnessed;
+  counters_.plausibility_flagged += verdict.flagged_count;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto flagged = static_cast<std::uint64_t>(
+        std::count(verdict.flagged[i].begin(), verdict.flagged[i].end(), true));
+    if (flagged == 0) continue;
+    flagged_by_agent_[frames[i].agent_id] += flagged;
+    implausible_[frames[i].agent_id] = verdict.flagged[i];
+  }
+}
+
+std::vector<geometry::Polygon> view_blockers_of(const std::vector<map::Occluder>& occluders) {
+  std::vector<geometry::Polygon> blockers;
+  for (const map::Occluder& o : occluders) {
+    geometry::Polygon p;
+    for (const map::Point2& v : o.polygon) p.push_back({v.x_m, v.y_m});
+    blockers.push_back(std::move(p));
+  }
+  return blockers;
+}
+
 void FusionNode::publish_status(std::int64_t stamp_ns, std::uint64_t tick, double fuse_s) {
   msg::Status s;
   s.node_name = config_.node_name;
@@ -391,7 +440,12 @@ void FusionNode::publish_status(std::int64_t stamp_ns, std::uint64_t tick, doubl
                 {"wait_timeouts", counters_.wait_timeouts},
                 {"ego_frame_missing", counters_.ego_frame_missing},
                 {"frames_received", counters_.frames_received},
-                {"frames_rejected", counters_.frames_rejected}};
+                {"frames_rejected", counters_.frames_rejected},
+                {"plausibility.witnessed", counters_.plausibility_witnessed},
+                {"plausibility.flagged", counters_.plausibility_flagged}};
+  for (const auto& [agent, flagged] : flagged_by_agent_) {
+    s.counters.push_back({"plausibility.flagged." + agent, flagged});
+  }
   // Samples the bus's validation dropped before they reached us (malformed or
   // non-finite: the agent is not known, so they are counted per topic).
   s.counters.push_back({"bus_rejected.v2x/detections", shared_sub_.status().rejected});

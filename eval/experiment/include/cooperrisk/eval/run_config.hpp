@@ -52,6 +52,8 @@ struct RunConfig {
   risk::RiskFieldConfig risk;
   planner::MpcConfig mpc;
   PlanCollisionConfig collision;
+  /// Fusion's misbehaviour check of shared detections (v2x perception).
+  fusion::PlausibilityConfig plausibility;
 
   template <class V>
   void visit_config(V& v) {
@@ -71,6 +73,7 @@ struct RunConfig {
     v("risk", risk, "risk field of the risk service and the planners");
     v("mpc", mpc, "the planners' MPC (risk_weight is the risk-aware variant's)");
     v("collision", collision, "CR: ego box margin and truth lookup");
+    v("plausibility", plausibility, "fusion's misbehaviour check of shared detections (v2x)");
   }
 };
 

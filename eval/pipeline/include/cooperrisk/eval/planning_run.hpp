@@ -45,6 +45,8 @@ struct PlanningSettings {
   /// PipelineSettings.
   PipelineSettings pipeline;
   PerceptionMode perception = PerceptionMode::kV2x;
+  /// The fusion node's misbehaviour check of shared detections.
+  fusion::PlausibilityConfig plausibility;
   /// World time [s] of the risk map kept per CAV (PlanningResult::snapshot_maps): the
   /// last map stamped at or before it (a large value keeps the last map of the run).
   double snapshot_time_s = 1e9;

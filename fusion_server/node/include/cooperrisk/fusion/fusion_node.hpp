@@ -11,8 +11,14 @@
 // Topics out: v2x/fused_objects (keyed by ego id), v2x/fused_detections (DetectionFrame
 //             keyed by ego id: the fused detections before tracking, ego frame; what
 //             AP@0.5 is measured on), v2x/status (counters, per-agent gate counters,
-//             shared.agents_active: the agents whose frames are taken now, the
-//             lock-step report of the tick).
+//             shared.agents_active: the agents whose frames are taken now,
+//             plausibility.witnessed / .flagged / .flagged.<agent>: the misbehaviour
+//             check, the lock-step report of the tick).
+//
+// Plausibility (v2x mode, plausibility.hpp): at each tick the newest shared frames of
+// all agents are checked against each other once; a detection another agent clearly
+// sees nothing at is flagged and its score scaled by flagged_score_factor in every
+// view it is fused into. The scenario's buildings (`scenario`) block views.
 //
 // Perception modes (experiments): v2x = every agent within communication range;
 // single = the ego's own detections only; gt = ground truth with its ids (no detection,
@@ -50,8 +56,10 @@
 #include "cooperrisk/fusion/fusion_config.hpp"
 #include "cooperrisk/fusion/input_gate.hpp"
 #include "cooperrisk/fusion/late_fusion.hpp"
+#include "cooperrisk/fusion/plausibility.hpp"
 #include "cooperrisk/fusion/state_history.hpp"
 #include "cooperrisk/fusion/tracker.hpp"
+#include "cooperrisk/map/map_elements.hpp"
 #include "cooperrisk/msg/messages.hpp"
 
 namespace cooperrisk::fusion {
@@ -82,9 +90,13 @@ struct FusionNodeConfig {
   /// and single for a comparison on the same agents).
   std::string fused_objects_topic = "v2x/fused_objects";
   std::string fused_detections_topic = "v2x/fused_detections";
+  /// Scenario file whose buildings block views in the plausibility check (relative to
+  /// the config file); empty = no static blockers.
+  std::string scenario;
   FusionConfig fusion;
   InputGateConfig gate;
   TrackerConfig tracker;
+  PlausibilityConfig plausibility;
 
   template <class V>
   void visit_config(V& v) {
@@ -101,6 +113,8 @@ struct FusionNodeConfig {
     v("fusion", fusion, "late fusion (range, NMS, latency compensation)");
     v("gate", gate, "input plausibility checks and agent timeout");
     v("tracker", tracker, "multi-object tracker of each ego view");
+    v("scenario", scenario, "scenario whose buildings block views (plausibility); empty = none");
+    v("plausibility", plausibility, "misbehaviour check of shared detections (v2x mode)");
   }
 };
 
@@ -114,12 +128,19 @@ struct FusionNodeCounters {
   std::uint64_t ego_frame_missing = 0;  ///< ego-ticks skipped: no fresh own frame or pose
   std::uint64_t frames_received = 0;    ///< shared + ego frames, before the gate
   std::uint64_t frames_rejected = 0;    ///< by the gate (details per agent in Status)
+  /// Plausibility, summed over ticks: shared detections a witness could judge, and
+  /// those flagged as implausible (per agent in Status).
+  std::uint64_t plausibility_witnessed = 0;
+  std::uint64_t plausibility_flagged = 0;
 };
 
 class FusionNode {
  public:
   /// Throws std::invalid_argument with validate()'s message for a bad config.
-  FusionNode(bus::Bus& bus, const FusionNodeConfig& config);
+  /// `view_blockers`: building footprints (world frame) for the plausibility check
+  /// (the scenario's; see view_blockers_of()).
+  FusionNode(bus::Bus& bus, const FusionNodeConfig& config,
+             std::vector<geometry::Polygon> view_blockers = {});
 
   /// Fuses a tick that has waited longer than wait_timeout_s; call after every spin.
   void poll();
@@ -160,6 +181,8 @@ class FusionNode {
   bool fuse_detected_view(const std::string& ego_id, const msg::GroundTruth& truth, EgoView& view);
   bool fuse_truth_view(const std::string& ego_id, const msg::GroundTruth& truth, EgoView& view);
   void publish_status(std::int64_t stamp_ns, std::uint64_t tick, double fuse_s);
+  /// Runs the plausibility check over the shared frames active now (once per tick).
+  void check_shared_frames();
   EgoView& view_of(const std::string& ego_id);
   /// The gate's clock for arriving samples: the latest tick + clock_slack_s.
   [[nodiscard]] std::int64_t arrival_now_ns() const;
@@ -178,6 +201,10 @@ class FusionNode {
   std::optional<std::uint64_t> last_tick_;
   std::int64_t now_ns_ = 0;   // stamp of the latest tick: the gate's clock
   std::string tick_problem_;  // the first gate problem since the last Status
+  std::vector<geometry::Polygon> view_blockers_;
+  // This tick's verdict per agent: flagged detections of its active shared frame.
+  std::map<std::string, std::vector<bool>, std::less<>> implausible_;
+  std::map<std::string, std::uint64_t, std::less<>> flagged_by_agent_;
   msg::Status last_status_;
   FusionNodeCounters counters_;
   bus::Publisher<msg::FusedObjects> objects_pub_;
@@ -189,6 +216,10 @@ class FusionNode {
   bus::Subscription<msg::GroundTruth> truth_sub_;
   bus::Subscription<msg::Status> status_sub_;
 };
+
+/// The footprints of static occluders (a scenario site's buildings), for FusionNode.
+[[nodiscard]] std::vector<geometry::Polygon> view_blockers_of(
+    const std::vector<map::Occluder>& occluders);
 
 /// A world box as seen in the level frame whose world pose is `frame_pose`.
 [[nodiscard]] msg::Box3 to_ego_frame(const msg::Box3& world_box, const msg::Pose3& frame_pose);
