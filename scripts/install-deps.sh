@@ -24,6 +24,8 @@ if [ "${1:-}" != "--build-only" ]; then
     python3-yaml docker-compose
     # the multi-host rig (deploy/netns/rig.sh): network namespaces, veth, bridges
     iproute2
+    # the DDS Security test PKI (deploy/security/make_pki.sh, bus_security_test)
+    openssl
     # training of the learned predictors (cooperrisk-train, tools/train; optional at build
     # time: without it the trainer and the libtorch parity tests are skipped)
     libtorch-dev

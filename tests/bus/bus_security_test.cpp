@@ -45,12 +45,20 @@ class TestPki {
     static const TestPki pki;
     return pki;
   }
+  fs::path root;
   fs::path trusted;
   fs::path rogue;
 
+  TestPki(const TestPki&) = delete;
+  TestPki& operator=(const TestPki&) = delete;
+  ~TestPki() {
+    std::error_code ignored;
+    fs::remove_all(root, ignored);  // test keys: leave nothing behind
+  }
+
  private:
   TestPki() {
-    const fs::path root = fs::temp_directory_path() / ("cooperrisk_pki_" + std::to_string(::getpid()));
+    root = fs::temp_directory_path() / ("cooperrisk_pki_" + std::to_string(::getpid()));
     fs::remove_all(root);
     trusted = root / "trusted";
     rogue = root / "rogue";
@@ -83,7 +91,11 @@ bus::DdsConfig dds(std::uint32_t domain) {
   return c;
 }
 
-std::uint32_t test_domain() { return loopback_dds_config().domain_id; }
+// Domains of their own: these tests use the real topic names (the permissions grant
+// them), which must not reach the system tests' nodes. Unit tests take 1-200, system
+// tests 61-83, 171-178 and 211-215; security documents allow at most 230.
+std::uint32_t test_domain() { return 216 + static_cast<std::uint32_t>(::getpid()) % 8; }
+std::uint32_t open_domain() { return 224 + static_cast<std::uint32_t>(::getpid()) % 7; }
 
 std::unique_ptr<bus::Bus> secured_bus(BusKind kind, const std::string& identity,
                                       const fs::path& pki = TestPki::get().trusted,
@@ -344,9 +356,8 @@ TEST_P(Encryption, NoPlaintextOfThePayloadOnTheWire) {
   const std::string pid = std::to_string(::getpid());
   {
     // Control, on its own domain: Cyclone holds one configuration per domain.
-    const std::uint32_t open_domain = 201 + static_cast<std::uint32_t>(::getpid()) % 30;
-    auto writer = open_bus(GetParam().writer, "plain_writer", open_domain);
-    auto reader = open_bus(GetParam().reader, "plain_reader", open_domain);
+    auto writer = open_bus(GetParam().writer, "plain_writer", open_domain());
+    auto reader = open_bus(GetParam().reader, "plain_reader", open_domain());
     const std::string marker = "PLAINTEXT_MARKER_OPEN_" + pid;
     ASSERT_TRUE(deliver(*writer, *reader, marker));
     ASSERT_TRUE(capture.flush());

@@ -33,36 +33,42 @@ ParticipantContext::ParticipantContext(const DdsConfig& config, const std::strin
   }
 }
 
-dds::Publisher& ParticipantContext::publisher(const std::string& partition) {
-  std::lock_guard lock(mutex_);
-  auto& publisher = publishers_[partition];
-  if (publisher == nullptr) {
-    dds::PublisherQos qos = participant_->get_default_publisher_qos();
+namespace {
+
+// The entity of `partition` in `entities`, made by `create(qos)` on first use from
+// `qos` (the default publisher or subscriber QoS) with the partition list set.
+template <class Entity, class Qos, class Create>
+Entity& in_partition(std::map<std::string, Entity*>& entities, const std::string& partition,
+                     Qos qos, Create create, const char* what) {
+  auto& entity = entities[partition];
+  if (entity == nullptr) {
     for (const auto& name : dds_partitions(partition)) qos.partition().push_back(name.c_str());
-    publisher = participant_->create_publisher(qos);
-    if (publisher == nullptr) {
-      publishers_.erase(partition);
-      throw std::runtime_error("Fast DDS bus: cannot create a publisher in partition '" +
-                               partition + "'");
+    entity = create(qos);
+    if (entity == nullptr) {
+      entities.erase(partition);
+      throw std::runtime_error(std::string("Fast DDS bus: cannot create a ") + what +
+                               " in partition '" + partition + "'");
     }
   }
-  return *publisher;
+  return *entity;
+}
+
+}  // namespace
+
+dds::Publisher& ParticipantContext::publisher(const std::string& partition) {
+  std::lock_guard lock(mutex_);
+  return in_partition(
+      publishers_, partition, participant_->get_default_publisher_qos(),
+      [this](const dds::PublisherQos& q) { return participant_->create_publisher(q); },
+      "publisher");
 }
 
 dds::Subscriber& ParticipantContext::subscriber(const std::string& partition) {
   std::lock_guard lock(mutex_);
-  auto& subscriber = subscribers_[partition];
-  if (subscriber == nullptr) {
-    dds::SubscriberQos qos = participant_->get_default_subscriber_qos();
-    for (const auto& name : dds_partitions(partition)) qos.partition().push_back(name.c_str());
-    subscriber = participant_->create_subscriber(qos);
-    if (subscriber == nullptr) {
-      subscribers_.erase(partition);
-      throw std::runtime_error("Fast DDS bus: cannot create a subscriber in partition '" +
-                               partition + "'");
-    }
-  }
-  return *subscriber;
+  return in_partition(
+      subscribers_, partition, participant_->get_default_subscriber_qos(),
+      [this](const dds::SubscriberQos& q) { return participant_->create_subscriber(q); },
+      "subscriber");
 }
 
 ParticipantContext::~ParticipantContext() {
