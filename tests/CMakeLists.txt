@@ -165,6 +165,14 @@ foreach(vendors cyclone fastdds)
                        TIMEOUT 600 RUN_SERIAL ON)
 endforeach()
 
+# Soak: the default deployment in wall time with extra participants; memory flat, no loss
+# on reliable streams, latency stable. 60 s here; 600 s with 88 peers on demand
+# (docs/reliability.md, "Soak").
+add_test(NAME system_soak_60s
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_soak.py
+         $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy 178 60 8)
+set_tests_properties(system_soak_60s PROPERTIES LABELS system TIMEOUT 400 RUN_SERIAL ON)
+
 # The multi-host rig: the default experiment across network namespaces (skipped, exit 77,
 # where namespaces cannot be created).
 add_test(NAME deploy_netns_rig

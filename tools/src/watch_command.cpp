@@ -2,10 +2,13 @@
 // prints one line per tick (or one JSON object at the end) and, with --report-as,
 // takes part in the world's lock-step as a named node.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "cooperrisk/bus/bus_factory.hpp"
@@ -24,6 +27,16 @@ struct WatchOptions {
   double timeout_s = 30.0;
   std::string report_as;
   bool json = false;
+  std::uint32_t participants = 1;  // extra ones only follow the clock (soak tests)
+};
+
+/// An extra participant that follows the clock and counts what it missed.
+struct ClockFollower {
+  std::unique_ptr<bus::Bus> bus;
+  bus::Subscription<msg::Clock> sub;
+  std::uint64_t received = 0;
+  std::uint64_t last_tick = 0;
+  std::uint64_t gaps = 0;  // ticks skipped or out of order
 };
 
 int run_watch(const WatchOptions& o) {
@@ -31,6 +44,20 @@ int run_watch(const WatchOptions& o) {
   auto bus = bus::make_bus(*bus::parse_bus_kind(o.bus), bus::dds_config_for(o.domain, o.loopback),
                            o.report_as.empty() ? "watch" : o.report_as, clock);
   auto status = bus->advertise<msg::Status>("v2x/status", bus::QoS::reliable());
+  std::vector<std::unique_ptr<ClockFollower>> followers;
+  for (std::uint32_t i = 1; i < o.participants; ++i) {
+    auto f = std::make_unique<ClockFollower>();
+    f->bus = bus::make_bus(*bus::parse_bus_kind(o.bus), bus::dds_config_for(o.domain, o.loopback),
+                           "watch_" + std::to_string(i), clock);
+    f->sub = f->bus->subscribe<msg::Clock>(
+        "v2x/clock", bus::QoS::reliable(100), [p = f.get()](const msg::Clock& c, const bus::SampleInfo&) {
+          if (p->received > 0 && c.tick == p->last_tick) return;  // a re-sent tick
+          if (p->received > 0 && c.tick != p->last_tick + 1) ++p->gaps;
+          p->last_tick = c.tick;
+          ++p->received;
+        });
+    followers.push_back(std::move(f));
+  }
   std::uint64_t received = 0, out_of_order = 0, last_tick = 0, truths = 0;
   std::int64_t first_tick = -1;
   std::size_t last_objects = 0;
@@ -82,12 +109,23 @@ int run_watch(const WatchOptions& o) {
   // Done once every tick's clock and ground truth are in: the last truth may arrive
   // after the last clock.
   const auto done = [&] { return o.ticks != 0 && received >= o.ticks && truths >= o.ticks; };
-  while (std::chrono::steady_clock::now() < deadline && !done()) bus->spin_once(10ms);
+  while (std::chrono::steady_clock::now() < deadline && !done()) {
+    bus->spin_once(followers.empty() ? 10ms : 2ms);
+    for (auto& f : followers) f->bus->spin_once(0ms);
+  }
   // Let the last report reach the world before the participant goes away.
   status.wait_for_acknowledgments(2s);
   const bool complete = o.ticks == 0 || done();
+  std::uint64_t follower_gaps = 0, follower_min_ticks = received;
+  for (const auto& f : followers) {
+    follower_gaps += f->gaps;
+    follower_min_ticks = std::min(follower_min_ticks, f->received);
+  }
   if (o.json) {
-    nlohmann::json j{{"ticks_received", received},
+    nlohmann::json j{{"participants", o.participants},
+                     {"followers_gaps", follower_gaps},
+                     {"followers_min_ticks", follower_min_ticks},
+                     {"ticks_received", received},
                      {"first_tick", first_tick},
                      {"last_tick", last_tick},
                      {"out_of_order", out_of_order},
@@ -120,6 +158,10 @@ void add_watch_command(CLI::App& app, int& exit_code) {
   w->add_option("--report-as", o->report_as,
                 "report every tick as this node (world --lock-step NAME)");
   w->add_flag("--json", o->json, "one JSON summary instead of a line per tick");
+  w->add_option("--participants", o->participants,
+                "DDS participants in this process; the extra ones follow the clock and count "
+                "missed ticks (soak tests)")
+      ->check(CLI::Range(1U, 500U));
   w->callback([o, &exit_code] { exit_code = run_watch(*o); });
 }
 
