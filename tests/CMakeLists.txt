@@ -133,37 +133,20 @@ add_test(NAME deploy_default_deployment_one_host
 set_tests_properties(deploy_default_deployment_one_host PROPERTIES LABELS system TIMEOUT 300)
 
 # A run config across processes (cooperrisk deploy + launch + eval) gives the metrics of
-# the same run in one process, per vendor choice.
-foreach(vendors cyclone fastdds mixed)
-  if(vendors STREQUAL "cyclone")
-    set(domain 171)
-  elseif(vendors STREQUAL "fastdds")
-    set(domain 172)
-  else()
-    set(domain 173)
-  endif()
-  add_test(NAME system_deployed_run_${vendors}
+# the same run in one process, per vendor choice; the "secured" ones with DDS Security
+# (authentication, access control, encryption; not across vendors: docs/security.md).
+# Serial: discovery of 12 processes must finish within the world's settle time.
+function(cooperrisk_add_deployed_run name vendors domain)
+  add_test(NAME ${name}
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_deployed_run.py
-           $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy ${vendors} ${domain})
-  # Serial: discovery of 12 processes must finish within the world's settle time.
-  set_tests_properties(system_deployed_run_${vendors} PROPERTIES LABELS system TIMEOUT 600
-                       RUN_SERIAL ON)
-endforeach()
-
-# The same with DDS Security (authentication, access control, encryption), per vendor
-# (secured across vendors: docs/security.md).
-foreach(vendors cyclone fastdds)
-  if(vendors STREQUAL "cyclone")
-    set(domain 176)
-  else()
-    set(domain 177)
-  endif()
-  add_test(NAME system_deployed_run_secured_${vendors}
-           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_deployed_run.py
-           $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy ${vendors} ${domain} secured)
-  set_tests_properties(system_deployed_run_secured_${vendors} PROPERTIES LABELS system
-                       TIMEOUT 600 RUN_SERIAL ON)
-endforeach()
+           $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy ${vendors} ${domain} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS system TIMEOUT 600 RUN_SERIAL ON)
+endfunction()
+cooperrisk_add_deployed_run(system_deployed_run_cyclone cyclone 171)
+cooperrisk_add_deployed_run(system_deployed_run_fastdds fastdds 172)
+cooperrisk_add_deployed_run(system_deployed_run_mixed mixed 173)
+cooperrisk_add_deployed_run(system_deployed_run_secured_cyclone cyclone 176 secured)
+cooperrisk_add_deployed_run(system_deployed_run_secured_fastdds fastdds 177 secured)
 
 # Soak: the default deployment in wall time with extra participants; memory flat, no loss
 # on reliable streams, latency stable. 60 s here; 600 s with 88 peers on demand
