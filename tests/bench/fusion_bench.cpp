@@ -17,6 +17,7 @@
 #include "cooperrisk/fusion/bev_nms.hpp"
 #include "cooperrisk/fusion/input_gate.hpp"
 #include "cooperrisk/fusion/late_fusion.hpp"
+#include "cooperrisk/fusion/plausibility.hpp"
 #include "cooperrisk/fusion/tracker.hpp"
 #include "cooperrisk/geometry/bev_iou.hpp"
 #include "cooperrisk/geometry/transform.hpp"
@@ -182,6 +183,24 @@ void BM_Fuse4Agents100DetectionsNoLookup(benchmark::State& state) {
   state.counters["propagated"] = static_cast<double>(r.counts.propagated);
 }
 BENCHMARK(BM_Fuse4Agents100DetectionsNoLookup)->Unit(benchmark::kMicrosecond);
+
+// The misbehaviour check over the same tick's four frames (each agent a witness of the
+// others within 50 m, no buildings), once per tick before fusion.
+void BM_Plausibility4Agents100Detections(benchmark::State& state) {
+  const Scene& s = scene();
+  std::vector<PlausibilitySource> sources;
+  for (const SourceFrame& f : s.frames) sources.push_back({&f, 100.0});
+  PlausibilityConfig config;
+  config.max_stamp_gap_s = 1.0;  // every pair of frames compared (the worst case)
+  PlausibilityVerdict v;
+  for (auto _ : state) {
+    v = check_plausibility(config, sources, {});
+    benchmark::DoNotOptimize(v.flagged.data());
+  }
+  state.counters["witnessed"] = static_cast<double>(v.witnessed);
+  state.counters["flagged"] = static_cast<double>(v.flagged_count);
+}
+BENCHMARK(BM_Plausibility4Agents100Detections)->Unit(benchmark::kMicrosecond);
 
 // The NMS input of the tick above: every detection as an ego-frame box.
 struct NmsInput {

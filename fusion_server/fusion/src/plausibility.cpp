@@ -30,9 +30,32 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
          ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0));
 }
 
-/// True when `polygon` comes within `margin` of the segment a-b (or holds an end).
-bool blocks(const geometry::Polygon& polygon, const Vec2& a, const Vec2& b, double margin) {
+/// A polygon with a circle around it (centre: the vertices' mean; radius: the farthest
+/// vertex), so that most sight lines are cleared by one point-segment distance.
+struct Shape {
+  geometry::Polygon polygon;
+  Vec2 centre;
+  double radius = 0.0;
+};
+
+Shape shape_of(geometry::Polygon polygon) {
+  Shape shape;
+  for (const Vec2& v : polygon) {
+    shape.centre.x += v.x / static_cast<double>(polygon.size());
+    shape.centre.y += v.y / static_cast<double>(polygon.size());
+  }
+  for (const Vec2& v : polygon) shape.radius = std::max(shape.radius, distance(v, shape.centre));
+  shape.polygon = std::move(polygon);
+  return shape;
+}
+
+/// True when the shape comes within `margin` of the segment a-b (or holds an end).
+bool blocks(const Shape& shape, const Vec2& a, const Vec2& b, double margin) {
+  const geometry::Polygon& polygon = shape.polygon;
   if (polygon.empty()) return false;
+  // The polygon lies inside its circle: a segment farther than radius + margin from
+  // the centre is farther than margin from the polygon (and holds no end inside it).
+  if (point_segment_distance(shape.centre, a, b) > shape.radius + margin) return false;
   if (geometry::contains(polygon, a) || geometry::contains(polygon, b)) return true;
   for (std::size_t i = 0; i < polygon.size(); ++i) {
     const Vec2& p = polygon[i];
@@ -48,7 +71,7 @@ struct WorldView {
   double range_m = 0.0;
   std::int64_t stamp_ns = 0;
   std::vector<Vec2> centres;
-  std::vector<geometry::Polygon> footprints;
+  std::vector<Shape> footprints;
 };
 
 WorldView world_view(const PlausibilitySource& source) {
@@ -61,7 +84,7 @@ WorldView world_view(const PlausibilitySource& source) {
   for (const msg::Detection& d : f.detections) {
     const msg::Box3 box = geometry::box_to_parent(d.box, world_from_sensor);
     v.centres.push_back({box.x_m, box.y_m});
-    v.footprints.push_back(geometry::box_polygon(box));
+    v.footprints.push_back(shape_of(geometry::box_polygon(box)));
   }
   return v;
 }
@@ -116,12 +139,14 @@ PlausibilityVerdict check_plausibility(const PlausibilityConfig& config,
     verdict.flagged.emplace_back(s.frame->detections.size(), false);
   }
   if (!config.enabled) return verdict;
+  std::vector<Shape> static_blockers;
+  for (const geometry::Polygon& b : blockers) static_blockers.push_back(shape_of(b));
   const auto max_gap_ns = static_cast<std::int64_t>(std::llround(config.max_stamp_gap_s * 1e9));
 
   // True when a box other than the claimed object (anything within match_radius_m of
   // it) or a static blocker comes within the margin of the sight line.
   const auto view_blocked = [&](const Vec2& from, const Vec2& to) {
-    for (const geometry::Polygon& b : blockers) {
+    for (const Shape& b : static_blockers) {
       if (blocks(b, from, to, config.sight_margin_m)) return true;
     }
     for (const WorldView& v : views) {
