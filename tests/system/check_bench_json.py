@@ -33,11 +33,14 @@ ddsperf = [r for r in data.get("ddsperf", []) if r.get("p50_us")]
 if len(ddsperf) != 4:
     problems.append(f"ddsperf rows with results: {len(ddsperf)}/4: {data.get('ddsperf')}")
 native = data.get("fastdds_native", [])
-native_sizes = sorted(r["payload_bytes"] for r in native)
-if native_sizes != [1024, 1048576]:
-    problems.append(f"fastdds_native rows for sizes {native_sizes}, expected [1024, 1048576]")
+native_rows = sorted((r["delivery"], r["payload_bytes"]) for r in native)
+expected_native = [(m, s) for m in ("listener", "waitset") for s in (1024, 1048576)]
+if native_rows != expected_native:
+    problems.append(f"fastdds_native rows {native_rows}, expected {expected_native}")
 for r in native:
-    name = f'fastdds native {r["payload_bytes"]} B'
+    name = f'fastdds native {r["delivery"]} {r["payload_bytes"]} B'
+    if f'ratio_to_ddsperf_{r["delivery"]}' not in r:
+        problems.append(f"{name}: no ratio to ddsperf's {r['delivery']} mode")
     if r.get("p50_us") is None or not math.isfinite(r["p50_us"]) or r["p50_us"] <= 0:
         problems.append(f"{name}: no latency ({r.get('error')})")
     if r.get("lost") != 0:
@@ -47,5 +50,5 @@ for p in problems:
 for r in data["bus"]:
     print(r["pair"], r["delivery"], r["payload_bytes"], "p50", r.get("p50_us"), "p99", r.get("p99_us"))
 for r in native:
-    print("fastdds native listener", r["payload_bytes"], "p50", r.get("p50_us"), "p99", r.get("p99_us"))
+    print("fastdds native", r["delivery"], r["payload_bytes"], "p50", r.get("p50_us"), "p99", r.get("p99_us"))
 sys.exit(1 if problems else 0)

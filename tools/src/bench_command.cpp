@@ -55,6 +55,7 @@ struct NativeEchoOptions {
   std::uint32_t domain_id = 0;
   std::string topic_prefix;
   std::string dds_config_path;
+  bool waitset = false;
 };
 
 std::atomic<bool> g_native_stop{false};
@@ -145,28 +146,33 @@ nlohmann::json measure_bus(const BenchOptions& o) {
     }
   }
 
-  // Fast DDS on its own API, same participant/transport/QoS as our adapter, pong
-  // echoing from its listener: the floor under our Fast DDS rows.
+  // Fast DDS on its own API, same participant/transport/QoS as our adapter, both ends
+  // taking and answering like ddsperf in the mode that matches the delivery: the
+  // floor under our Fast DDS rows.
   if (!o.skip_native) {
-    for (std::size_t size : o.sizes) {
-      PingPongSpec spec;
-      spec.payload_bytes = size;
-      spec.round_trips = size >= 100'000 ? o.round_trips_large : o.round_trips_small;
-      spec.warmup = size >= 100'000 ? 10 : 100;
-      spec.dds = dds;
-      spec.dds_config_path = o.dds_config_path;
-      if (progress) std::cerr << "fastdds native listener " << size << " B ...\n";
-      nlohmann::json row = {{"pair", "fastdds native"}, {"delivery", "listener"}, {"payload_bytes", size}};
-      try {
-        const auto s = run_native_fastdds_ping_pong(spec);
-        row.update({{"p50_us", s.p50_us}, {"p99_us", s.p99_us}, {"samples", s.samples}, {"lost", s.lost}});
-        if (auto it = ddsperf_p50.find({size, "listener"}); it != ddsperf_p50.end() && it->second > 0) {
-          row["ratio_to_ddsperf_listener"] = s.p50_us / it->second;
+    for (const auto& [delivery, delivery_name] : deliveries) {
+      const char* mode = bus::to_string(native_mode_of(delivery));
+      for (std::size_t size : o.sizes) {
+        PingPongSpec spec;
+        spec.payload_bytes = size;
+        spec.round_trips = size >= 100'000 ? o.round_trips_large : o.round_trips_small;
+        spec.warmup = size >= 100'000 ? 10 : 100;
+        spec.delivery = delivery;
+        spec.dds = dds;
+        spec.dds_config_path = o.dds_config_path;
+        if (progress) std::cerr << "fastdds native " << mode << " " << size << " B ...\n";
+        nlohmann::json row = {{"pair", "fastdds native"}, {"delivery", mode}, {"payload_bytes", size}};
+        try {
+          const auto s = run_native_fastdds_ping_pong(spec);
+          row.update({{"p50_us", s.p50_us}, {"p99_us", s.p99_us}, {"samples", s.samples}, {"lost", s.lost}});
+          if (auto it = ddsperf_p50.find({size, mode}); it != ddsperf_p50.end() && it->second > 0) {
+            row[std::string("ratio_to_ddsperf_") + mode] = s.p50_us / it->second;
+          }
+        } catch (const std::exception& e) {
+          row.update({{"p50_us", nullptr}, {"p99_us", nullptr}, {"error", e.what()}});
         }
-      } catch (const std::exception& e) {
-        row.update({{"p50_us", nullptr}, {"p99_us", nullptr}, {"error", e.what()}});
+        out["fastdds_native"].push_back(row);
       }
-      out["fastdds_native"].push_back(row);
     }
   }
 
@@ -343,11 +349,13 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   n->add_option("--domain", no->domain_id)->required();
   n->add_option("--topic-prefix", no->topic_prefix)->required();
   n->add_option("--dds-config", no->dds_config_path);
+  n->add_flag("--waitset", no->waitset);
   n->callback([no, &exit_code] {
     std::signal(SIGTERM, on_native_stop_signal);
     std::signal(SIGINT, on_native_stop_signal);
-    exit_code = bus::fastdds_native_pong(bench_dds(no->dds_config_path, no->domain_id),
-                                         no->topic_prefix, g_native_stop);
+    exit_code = bus::fastdds_native_pong(
+        bench_dds(no->dds_config_path, no->domain_id), no->topic_prefix,
+        no->waitset ? bus::NativeMode::kWaitSet : bus::NativeMode::kListener, g_native_stop);
   });
 }
 

@@ -113,11 +113,17 @@ LatencyStats run_ping_pong(const PingPongSpec& spec) {
   return summarize(per_hop_us, lost);
 }
 
+bus::NativeMode native_mode_of(bus::Delivery delivery) {
+  return delivery == bus::Delivery::kSpin ? bus::NativeMode::kWaitSet : bus::NativeMode::kListener;
+}
+
 std::vector<std::string> native_fastdds_echo_command(std::uint32_t domain_id,
                                                      const std::string& topic_prefix,
+                                                     bus::NativeMode mode,
                                                      const std::string& dds_config_path) {
   std::vector<std::string> argv = {self_executable(), "echo-native-fastdds", "--domain",
                                    std::to_string(domain_id), "--topic-prefix", topic_prefix};
+  if (mode == bus::NativeMode::kWaitSet) argv.emplace_back("--waitset");
   if (!dds_config_path.empty()) {
     argv.emplace_back("--dds-config");
     argv.push_back(dds_config_path);
@@ -127,10 +133,11 @@ std::vector<std::string> native_fastdds_echo_command(std::uint32_t domain_id,
 
 LatencyStats run_native_fastdds_ping_pong(const PingPongSpec& spec) {
   const std::string prefix = topic_prefix_for_this_run();
-  Subprocess echo(native_fastdds_echo_command(spec.dds.domain_id, prefix, spec.dds_config_path),
+  const bus::NativeMode mode = native_mode_of(spec.delivery);
+  Subprocess echo(native_fastdds_echo_command(spec.dds.domain_id, prefix, mode, spec.dds_config_path),
                   {.extra_env = {}, .capture_stdout = false, .discard_output = true});
   const auto r = bus::fastdds_native_ping(spec.dds, prefix, spec.payload_bytes, spec.round_trips,
-                                          spec.warmup);
+                                          spec.warmup, mode);
   if (echo.wait_for(0ms)) throw std::runtime_error("bench: the native pong process exited early");
   echo.terminate();
   return summarize(r.per_hop_us, r.lost);

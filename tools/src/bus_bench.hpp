@@ -12,6 +12,7 @@
 #include "cooperrisk/bus/bus.hpp"
 #include "cooperrisk/bus/bus_factory.hpp"
 #include "cooperrisk/bus/dds_config.hpp"
+#include "cooperrisk/bus/fastdds_native_bench.hpp"
 #include "percentile.hpp"
 
 namespace cooperrisk::tools {
@@ -44,14 +45,20 @@ struct PingPongSpec {
 
 /// The same ping/pong written directly on the Fast DDS API (fastdds_native_bench.hpp),
 /// against `cooperrisk echo-native-fastdds` as the pong process: Fast DDS's own
-/// latency on the bus's settings. `local`, `remote` and `delivery` of `spec` are
-/// ignored (Fast DDS both ends, listener delivery). Throws std::runtime_error when
-/// the peers never match or the pong process exits early.
+/// latency on the bus's settings. `local` and `remote` of `spec` are ignored (Fast DDS
+/// both ends); `delivery` picks the native mode of both ends: kSpin = waitset (an
+/// application thread, like ddsperf's waitset mode), kReceiveThread = listener.
+/// Throws std::runtime_error when the peers never match or the pong process exits
+/// early.
 [[nodiscard]] LatencyStats run_native_fastdds_ping_pong(const PingPongSpec& spec);
+
+/// The native mode that matches a bus delivery (see run_native_fastdds_ping_pong).
+[[nodiscard]] bus::NativeMode native_mode_of(bus::Delivery delivery);
 
 /// argv to start the native Fast DDS pong process (this executable).
 std::vector<std::string> native_fastdds_echo_command(std::uint32_t domain_id,
                                                      const std::string& topic_prefix,
+                                                     bus::NativeMode mode,
                                                      const std::string& dds_config_path);
 
 /// One summary line of `ddsperf ping` ("... size 1024 mean 16.7us min ... 50% 16.1us

@@ -6,6 +6,9 @@
 #include "cooperrisk/bus/fastdds_native_bench.hpp"
 
 #include <chrono>
+#include <condition_variable>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -71,13 +74,15 @@ class Legs {
     return writer_;
   }
 
+  /// Without a listener (nullptr) no status is delivered by callback: wait on the
+  /// reader's StatusCondition instead.
   dds::DataReader* make_reader(const std::string& topic_name, dds::DataReaderListener* listener) {
     dds::Subscriber& subscriber = context_.subscriber();
     reader_ = subscriber.create_datareader(
         topic(topic_name),
         fastdds::to_reader_qos(leg_qos(), v2x::RiskMap::isKeyDefined(),
                                subscriber.get_default_datareader_qos()),
-        listener, dds::StatusMask::data_available());
+        listener, listener != nullptr ? dds::StatusMask::data_available() : dds::StatusMask::none());
     if (reader_ == nullptr) throw std::runtime_error("Fast DDS native bench: cannot create reader");
     return reader_;
   }
@@ -109,17 +114,47 @@ class Legs {
   dds::DataReader* reader_ = nullptr;
 };
 
-/// Pong side: takes each ping and writes it back at once, on the receive thread.
+/// Takes every available sample of `reader` into `sample` and calls `on_sample` for
+/// each valid one.
+template <class OnSample>
+void take_all(dds::DataReader& reader, v2x::RiskMap& sample, OnSample&& on_sample) {
+  dds::SampleInfo info;
+  while (reader.take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data) on_sample(sample);
+  }
+}
+
+/// A WaitSet on `reader`'s DATA_AVAILABLE status.
+class DataAvailableWait {
+ public:
+  explicit DataAvailableWait(dds::DataReader& reader) : condition_(reader.get_statuscondition()) {
+    condition_.set_enabled_statuses(dds::StatusMask::data_available());
+    waitset_.attach_condition(condition_);
+  }
+  ~DataAvailableWait() { waitset_.detach_condition(condition_); }
+  DataAvailableWait(const DataAvailableWait&) = delete;
+  DataAvailableWait& operator=(const DataAvailableWait&) = delete;
+
+  /// False on timeout.
+  bool wait(std::chrono::milliseconds timeout) {
+    dds::ConditionSeq active;
+    const auto seconds = std::chrono::duration<double>(timeout).count();
+    return waitset_.wait(active, eprosima::fastrtps::Duration_t(seconds)) == ReturnCode_t::RETCODE_OK;
+  }
+
+ private:
+  dds::StatusCondition& condition_;
+  dds::WaitSet waitset_;
+};
+
+/// Pong side, listener mode: takes each ping and writes it back on the receive thread.
 class EchoListener final : public dds::DataReaderListener {
  public:
   dds::DataWriter* writer = nullptr;
 
   void on_data_available(dds::DataReader* reader) override {
     std::lock_guard lock(mutex_);  // UDP and SHM receive threads may both call
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) writer->write(&sample_);
-    }
+    take_all(*reader, sample_, [this](v2x::RiskMap& m) { writer->write(&m); });
   }
 
  private:
@@ -127,17 +162,96 @@ class EchoListener final : public dds::DataReaderListener {
   v2x::RiskMap sample_;  // reused: its buffers keep their capacity
 };
 
-/// Ping side: publishes the stamp of each echo it takes.
+/// Ping side: the chain of round trips. Whichever thread takes an echo calls
+/// on_echo(), which records the round trip and writes the next ping at once (as
+/// ddsperf does); the main thread only waits for the end and gives up on a ping
+/// whose echo is 1 s late.
+class PingChain {
+ public:
+  PingChain(dds::DataWriter& writer, v2x::RiskMap sample, std::size_t warmup, std::size_t round_trips)
+      : writer_(writer), sample_(std::move(sample)), warmup_(warmup), total_(warmup + round_trips) {
+    result_.per_hop_us.reserve(round_trips);
+  }
+
+  void start() {
+    std::lock_guard lock(mutex_);
+    send_next_locked();
+  }
+
+  void on_echo(std::int64_t stamp) {
+    std::lock_guard lock(mutex_);
+    if (done_ || stamp != static_cast<std::int64_t>(sent_) - 1) return;  // late: given up on
+    const auto rtt = std::chrono::steady_clock::now() - sent_at_;
+    if (sent_ > warmup_) {
+      result_.per_hop_us.push_back(std::chrono::duration<double, std::micro>(rtt).count() / 2.0);
+    }
+    send_next_locked();
+  }
+
+  /// Counts the outstanding ping as lost (and sends the next) when its echo is late.
+  void give_up_if_late() {
+    std::lock_guard lock(mutex_);
+    if (done_ || std::chrono::steady_clock::now() - sent_at_ < kRoundTripTimeout) return;
+    if (sent_ > warmup_) ++result_.lost;
+    send_next_locked();
+  }
+
+  [[nodiscard]] bool done() const {
+    std::lock_guard lock(mutex_);
+    return done_;
+  }
+
+  /// Blocks until every round trip is answered or given up on (listener mode).
+  NativePingPongResult wait_for_end() {
+    std::unique_lock lock(mutex_);
+    while (!done_) {
+      if (!finished_.wait_for(lock, kRoundTripTimeout, [this] { return done_; })) {
+        lock.unlock();
+        give_up_if_late();
+        lock.lock();
+      }
+    }
+    return result_;
+  }
+
+  [[nodiscard]] NativePingPongResult result() const {
+    std::lock_guard lock(mutex_);
+    return result_;
+  }
+
+ private:
+  void send_next_locked() {
+    if (sent_ == total_) {
+      done_ = true;
+      finished_.notify_one();
+      return;
+    }
+    sample_.stamp_ns(static_cast<std::int64_t>(sent_));
+    ++sent_;
+    sent_at_ = std::chrono::steady_clock::now();
+    writer_.write(&sample_);
+  }
+
+  dds::DataWriter& writer_;
+  v2x::RiskMap sample_;
+  const std::size_t warmup_;
+  const std::size_t total_;
+  mutable std::mutex mutex_;
+  std::condition_variable finished_;
+  std::size_t sent_ = 0;  // pings written; the outstanding one has stamp sent_ - 1
+  std::chrono::steady_clock::time_point sent_at_;
+  bool done_ = false;
+  NativePingPongResult result_;
+};
+
+/// Ping side, listener mode: hands each echo to the chain on the receive thread.
 class PongListener final : public dds::DataReaderListener {
  public:
-  std::atomic<std::int64_t> last_stamp{-1};
+  PingChain* chain = nullptr;
 
   void on_data_available(dds::DataReader* reader) override {
     std::lock_guard lock(mutex_);
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) last_stamp.store(sample_.stamp_ns(), std::memory_order_release);
-    }
+    take_all(*reader, sample_, [this](const v2x::RiskMap& m) { chain->on_echo(m.stamp_ns()); });
   }
 
  private:
@@ -145,15 +259,34 @@ class PongListener final : public dds::DataReaderListener {
   v2x::RiskMap sample_;
 };
 
+v2x::RiskMap payload_of(std::size_t payload_bytes) {
+  v2x::RiskMap sample;
+  sample.ego_id("bench");
+  sample.cell_size_m(0.5);
+  sample.step_times_s({0.0});
+  const std::size_t cells = payload_bytes > kRiskMapOverheadBytes
+                                ? (payload_bytes - kRiskMapOverheadBytes) / sizeof(float)
+                                : 1;
+  sample.cols(static_cast<std::uint32_t>(cells));
+  sample.rows(1);
+  sample.cells_f32(std::vector<float>(cells, 0.25F));
+  return sample;
+}
+
 }  // namespace
+
+const char* to_string(NativeMode mode) {
+  return mode == NativeMode::kListener ? "listener" : "waitset";
+}
 
 NativePingPongResult fastdds_native_ping(const DdsConfig& config, const std::string& topic_prefix,
                                          std::size_t payload_bytes, std::size_t round_trips,
-                                         std::size_t warmup) {
+                                         std::size_t warmup, NativeMode mode) {
   PongListener listener;
   Legs legs(config, "bench_ping_native");
   dds::DataWriter* writer = legs.make_writer(ping_topic(topic_prefix), config);
-  legs.make_reader(pong_topic(topic_prefix), &listener);
+  dds::DataReader* reader = legs.make_reader(pong_topic(topic_prefix),
+                                             mode == NativeMode::kListener ? &listener : nullptr);
   struct Detach {
     Legs& legs;
     ~Detach() { legs.stop_listening(); }
@@ -167,49 +300,43 @@ NativePingPongResult fastdds_native_ping(const DdsConfig& config, const std::str
     std::this_thread::sleep_for(10ms);
   }
 
-  v2x::RiskMap sample;
-  sample.ego_id("bench");
-  sample.cell_size_m(0.5);
-  sample.step_times_s({0.0});
-  const std::size_t cells = payload_bytes > kRiskMapOverheadBytes
-                                ? (payload_bytes - kRiskMapOverheadBytes) / sizeof(float)
-                                : 1;
-  sample.cols(static_cast<std::uint32_t>(cells));
-  sample.rows(1);
-  sample.cells_f32(std::vector<float>(cells, 0.25F));
-
-  NativePingPongResult result;
-  result.per_hop_us.reserve(round_trips);
-  for (std::size_t i = 0; i < warmup + round_trips; ++i) {
-    const auto stamp = static_cast<std::int64_t>(i);
-    sample.stamp_ns(stamp);
-    const auto start = std::chrono::steady_clock::now();
-    const bool written = writer->write(&sample);
-    bool answered = false;
-    while (written && std::chrono::steady_clock::now() - start < kRoundTripTimeout) {
-      if (listener.last_stamp.load(std::memory_order_acquire) == stamp) {
-        answered = true;
-        break;
-      }
-    }
-    const auto rtt = std::chrono::steady_clock::now() - start;
-    if (i < warmup) continue;
-    if (!answered) {
-      ++result.lost;
+  PingChain chain(*writer, payload_of(payload_bytes), warmup, round_trips);
+  if (mode == NativeMode::kListener) {
+    listener.chain = &chain;
+    chain.start();
+    return chain.wait_for_end();
+  }
+  DataAvailableWait data_available(*reader);
+  v2x::RiskMap echo;
+  chain.start();
+  while (!chain.done()) {
+    if (!data_available.wait(std::chrono::duration_cast<std::chrono::milliseconds>(kRoundTripTimeout))) {
+      chain.give_up_if_late();
       continue;
     }
-    result.per_hop_us.push_back(std::chrono::duration<double, std::micro>(rtt).count() / 2.0);
+    take_all(*reader, echo, [&chain](const v2x::RiskMap& m) { chain.on_echo(m.stamp_ns()); });
   }
-  return result;
+  return chain.result();
 }
 
-int fastdds_native_pong(const DdsConfig& config, const std::string& topic_prefix,
+int fastdds_native_pong(const DdsConfig& config, const std::string& topic_prefix, NativeMode mode,
                         const std::atomic<bool>& stop) {
   EchoListener listener;
   Legs legs(config, "echo_native");
   listener.writer = legs.make_writer(pong_topic(topic_prefix), config);
-  legs.make_reader(ping_topic(topic_prefix), &listener);
-  while (!stop.load()) std::this_thread::sleep_for(50ms);
+  dds::DataReader* reader = legs.make_reader(ping_topic(topic_prefix),
+                                             mode == NativeMode::kListener ? &listener : nullptr);
+  if (mode == NativeMode::kListener) {
+    while (!stop.load()) std::this_thread::sleep_for(50ms);
+  } else {
+    DataAvailableWait data_available(*reader);
+    v2x::RiskMap ping;
+    while (!stop.load()) {
+      if (data_available.wait(50ms)) {
+        take_all(*reader, ping, [&listener](v2x::RiskMap& m) { listener.writer->write(&m); });
+      }
+    }
+  }
   legs.stop_listening();
   return 0;
 }
