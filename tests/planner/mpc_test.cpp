@@ -53,6 +53,8 @@ ReferencePath left_turn() {
 TEST(Mpc, GradientMatchesFiniteDifferences) {
   MpcConfig config;
   config.desired_speed_mps = 9.0;
+  config.corridor_half_width_m = 0.3;  // x0 starts outside: the corridor term is active
+  config.q_corridor = 1000.0;
   const MpcPlanner planner(config);
   const ReferencePath path = left_turn();
   const Blob blob(0.0, -13.0, 50.0, 4.0, 0.3);
@@ -146,6 +148,43 @@ TEST(Mpc, StaticRiskBlobOnThePathMakesThePlanSlowDownOrSwerve) {
   EXPECT_TRUE(slowed || max_lateral > 1.0) << "end s " << a.states.back().s_m << " vs "
                                            << b.states.back().s_m << ", max |l| " << max_lateral;
   EXPECT_LT(a.cost.total(), aware.cost(x0, path, &blob, b.controls).total());
+}
+
+TEST(Mpc, TheCorridorKeepsThePlanOnTheRoad) {
+  // The blob of the test above, which the plan clears by swerving several metres
+  // without a corridor: with a 1 m corridor it stays close to its lane, and still takes
+  // less risk than the risk-blind plan.
+  MpcConfig config;
+  config.desired_speed_mps = 10.0;
+  MpcConfig wide = config;  // no corridor (the default)
+  config.q_corridor = 1000.0;
+  MpcConfig blind_config = config;
+  blind_config.risk_weight = 0.0;
+  const ReferencePath path = straight();
+  const Blob blob(25.0, -0.5, 40.0, 3.0);
+  const PathState x0{0.0, 10.0, 0.0, 0.0};
+  const MpcPlanner on_road_planner(config);
+  const MpcSolution on_road = on_road_planner.solve(x0, path, &blob, {});
+  const MpcSolution swerving = MpcPlanner(wide).solve(x0, path, &blob, {});
+  const MpcSolution blind = MpcPlanner(blind_config).solve(x0, path, &blob, {});
+  auto max_lateral = [](const MpcSolution& s) {
+    double m = 0.0;
+    for (const PathState& x : s.states) m = std::max(m, std::abs(x.l_m));
+    return m;
+  };
+  EXPECT_GT(max_lateral(swerving), 2.0);
+  EXPECT_LT(max_lateral(on_road), config.corridor_half_width_m + 0.3);
+  EXPECT_LT(on_road.cost.risk, on_road_planner.cost(x0, path, &blob, blind.controls).risk);
+  // Outside the corridor the term is exactly q (|l| - w)^2 per step: one state 0.5 m out.
+  MpcConfig only_corridor;
+  only_corridor.q_s = only_corridor.q_v = only_corridor.q_l = only_corridor.q_phi = 0.0;
+  only_corridor.r_accel = only_corridor.r_steer = 0.0;
+  only_corridor.r_accel_rate = only_corridor.r_steer_rate = 0.0;
+  only_corridor.horizon_steps = 1;
+  only_corridor.q_corridor = 1000.0;
+  const PathState sideways{0.0, 0.0, only_corridor.corridor_half_width_m + 0.5, 0.0};
+  EXPECT_NEAR(MpcPlanner(only_corridor).cost(sideways, path, nullptr, {Control{}}).tracking,
+              only_corridor.q_corridor * 0.25, 1e-12);
 }
 
 TEST(Mpc, LimitsAreNeverViolated) {

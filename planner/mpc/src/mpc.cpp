@@ -36,6 +36,11 @@ Control project(const MpcConfig& c, const PathState& x, Control u) {
   return u;
 }
 
+/// How far |l| is beyond the corridor's half width (0 inside).
+double corridor_excess(const MpcConfig& c, double l_m) {
+  return std::max(0.0, std::abs(l_m) - c.corridor_half_width_m);
+}
+
 EgoPose pose_on(const PathPoint& p, const PathState& x) {
   const double sin_h = std::sin(p.heading_rad);
   const double cos_h = std::cos(p.heading_rad);
@@ -56,9 +61,11 @@ std::string validate(const MpcConfig& c) {
                                     {"q_phi", c.q_phi},
                                     {"r_accel", c.r_accel},
                                     {"r_steer", c.r_steer},
+                                    {"q_corridor", c.q_corridor},
                                     {"risk_weight", c.risk_weight}}) {
     if (!non_negative(value)) return std::string(name) + ": must be >= 0 and finite";
   }
+  if (!positive(c.corridor_half_width_m)) return "corridor_half_width_m: must be > 0";
   if (!positive(c.max_accel_mps2)) return "max_accel_mps2: must be > 0";
   if (!positive(c.max_steer_rad) || c.max_steer_rad >= 1.5)
     return "max_steer_rad: must be in (0, 1.5)";
@@ -109,6 +116,8 @@ Rollout roll_out(const MpcConfig& c, const PathState& x0, const ReferencePath& p
     const double dv = x.v_mps - c.desired_speed_mps;
     r.cost.tracking +=
         c.q_s * ds * ds + c.q_v * dv * dv + c.q_l * x.l_m * x.l_m + c.q_phi * x.phi_rad * x.phi_rad;
+    const double outside = corridor_excess(c, x.l_m);
+    r.cost.tracking += c.q_corridor * outside * outside;
     r.cost.effort += c.r_accel * controls[k].accel_mps2 * controls[k].accel_mps2 +
                      c.r_steer * controls[k].steer_rad * controls[k].steer_rad;
     const Control* before = k > 0 ? &controls[k - 1] : (applied ? &*applied : nullptr);
@@ -137,6 +146,7 @@ std::vector<Control> back_propagate(const MpcConfig& c, const PathState& x0, con
     double gs = 2.0 * c.q_s * ds;
     double gv = 2.0 * c.q_v * (x.v_mps - c.desired_speed_mps);
     double gl = 2.0 * c.q_l * x.l_m;
+    gl += 2.0 * c.q_corridor * corridor_excess(c, x.l_m) * (x.l_m < 0.0 ? -1.0 : 1.0);
     double gp = 2.0 * c.q_phi * x.phi_rad;
     if (c.risk_weight > 0.0) {
       const RiskSample& v = r.risk[k];
@@ -237,7 +247,9 @@ MpcSolution MpcPlanner::solve(const PathState& x0, const ReferencePath& path,
         ha += c.q_v * dt2 + c.q_s * (lag * dt2) * (lag * dt2);
         const double dphi = c.dt_s * vk / c.wheelbase_m;
         const double dl = lag * c.dt_s * vk * dphi;
-        hd += c.q_phi * dphi * dphi + c.q_l * dl * dl;
+        const double q_lateral =
+            c.q_l + (corridor_excess(c, r.states[j].l_m) > 0.0 ? c.q_corridor : 0.0);
+        hd += c.q_phi * dphi * dphi + q_lateral * dl * dl;
       }
       d[k] = {2.0 * std::max(ha, 1e-9), 2.0 * std::max(hd, 1e-9)};
     }
@@ -254,8 +266,12 @@ MpcSolution MpcPlanner::solve(const PathState& x0, const ReferencePath& path,
     bool decreased = false;
     for (std::size_t h = 0; h <= c.max_step_halvings; ++h, alpha *= 0.5) {
       for (std::size_t k = 0; k < n; ++k) {
-        trial[k] = {u[k].accel_mps2 - alpha * g[k].accel_mps2 / d[k].accel_mps2,
-                    u[k].steer_rad - alpha * g[k].steer_rad / d[k].steer_rad};
+        // A full step is at most the control's limit (a trust region): beyond it the
+        // projection would cut every halving to the same point.
+        trial[k] = {u[k].accel_mps2 - alpha * std::clamp(g[k].accel_mps2 / d[k].accel_mps2,
+                                                          -c.max_accel_mps2, c.max_accel_mps2),
+                    u[k].steer_rad - alpha * std::clamp(g[k].steer_rad / d[k].steer_rad,
+                                                         -c.max_steer_rad, c.max_steer_rad)};
       }
       make_feasible(trial);
       Rollout candidate = roll_out(c, x0, path, risk, trial, applied);

@@ -65,6 +65,15 @@ struct MpcConfig {
   /// the paper).
   double r_accel_rate = 1.0;
   double r_steer_rate = 10.0;
+  /// The drivable corridor: q_corridor * (|l| - corridor_half_width_m)^2 per step where
+  /// |l| exceeds it (not in the paper; added to the tracking term). Off by default
+  /// (q_corridor = 0): without it a plan may leave the road where that is cheaper than
+  /// braking (3 m aside costs q_l * 9 per step, slowing from v* up to q_v * v*^2), but
+  /// with it the risk-aware CAVs collided in closed loop, because a stopped ego's risk
+  /// maps rate a stopped car ahead low (planner/README.md, "The corridor").
+  /// 1 m and 1000 keep a 1.8 m car within about 0.1 m of its 3.5 m lane.
+  double corridor_half_width_m = 1.0;
+  double q_corridor = 0.0;
   /// Weight of V^h in J; 0 = the risk-blind baseline. 30: with the default risk field
   /// a car ahead outweighs the speed term well before contact (planner/README.md: open
   /// loop CR of the shipped scenarios against 1, 5, 10, 20, 30, 100).
@@ -92,6 +101,9 @@ struct MpcConfig {
     v("r_steer", r_steer, "weight of delta^2 (effort; 0 = paper)");
     v("r_accel_rate", r_accel_rate, "weight of (a_k - a_k-1)^2 (comfort; 0 = paper)");
     v("r_steer_rate", r_steer_rate, "weight of (delta_k - delta_k-1)^2 (comfort; 0 = paper)");
+    v("corridor_half_width_m", corridor_half_width_m,
+      "|l| beyond which the corridor term applies [m]");
+    v("q_corridor", q_corridor, "weight of (|l| - corridor_half_width_m)^2 beyond it (0 = off, paper)");
     v("risk_weight", risk_weight, "weight of the risk V^h; 0 = risk-blind baseline");
     v("max_accel_mps2", max_accel_mps2, "|a| limit [m/s^2]");
     v("max_steer_rad", max_steer_rad, "|delta| limit [rad]");
@@ -108,7 +120,7 @@ struct MpcConfig {
 /// The cost of a plan, by term (each summed over the horizon, weights applied).
 struct CostTerms {
   double risk = 0.0;      ///< w_risk * sum V^h
-  double tracking = 0.0;  ///< sum (X - X^d)^T Q (X - X^d)
+  double tracking = 0.0;  ///< sum (X - X^d)^T Q (X - X^d) + the corridor term
   double effort = 0.0;    ///< sum U^T R U + the rate term
   [[nodiscard]] double total() const { return risk + tracking + effort; }
 };
