@@ -13,7 +13,7 @@ The suite runs 60 s (ctest system_soak_60s); the on-demand run is 600 s with 88 
   * no loss on the reliable streams: the recorder's v2x/clock and v2x/ground_truth
     have no gap after their first sample; every peer received every clock tick
     from its first one on, in order (its --json summary; it stops after 10 x SECONDS
-    - 20 ticks); each planner's recorded plans, and
+    - 300 ticks); each planner's recorded plans, and
     fusion's recorded views, are at least its own final published count minus
     what it published before the recorder matched it (at most 5, at start-up);
   * resident memory (VmRSS, sampled every second) of every process flat after warm-up
@@ -48,6 +48,21 @@ cooperrisk, deploy, domain, seconds = args[0], pathlib.Path(args[1]).resolve(), 
 peers = int(args[4]) if len(args) > 4 else 0
 deployments = deploy / "deployments"
 problems = []
+
+
+def process_env():
+    """The environment of every process. Under AddressSanitizer (an `asan` preset build)
+    freed blocks wait in a quarantine (256 MiB per process by default) before they are
+    reused, so resident memory grows by design until it is full: the soak's processes
+    run without it, so that the memory check sees the program's own growth. Every
+    other ASan check stays on; use-after-free detection is the rest of the suite's."""
+    env = dict(os.environ)
+    linked = subprocess.run(["ldd", cooperrisk], capture_output=True, text=True).stdout
+    if "libasan" in linked:
+        options = [o for o in env.get("ASAN_OPTIONS", "").split(":") if o]
+        env["ASAN_OPTIONS"] = ":".join(options + ["quarantine_size_mb=0", "thread_local_quarantine_size_kb=0"])
+    return env
+
 
 
 def rss_kib(pid):
@@ -105,16 +120,17 @@ with tempfile.TemporaryDirectory() as tmp:
     # The peers first. Under the load of 100 participants starting on 2 cores a peer may
     # join the clock up to 30 s late: it stops after 10 x SECONDS - 300 ticks.
     peer_ticks_required = max(10, int(seconds * 10) - 300)
+    env = process_env()
     per_process = 22
     sizes = [min(per_process, peers - i) for i in range(0, peers, per_process)]
     peer_procs = [subprocess.Popen([cooperrisk, "watch", "--bus", "cyclone", "--loopback", "--domain",
                                     str(domain), "--json", "--ticks", str(peer_ticks_required),
                                     "--timeout", str(seconds + 240), "--participants", str(n)],
-                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
                   for n in sizes]
     launch = subprocess.Popen([cooperrisk, "launch", str(tmp / "deployment.yaml"), "--summary-json",
                                str(tmp / "summary.json")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                              text=True)
+                              text=True, env=env)
     log = []
     threading.Thread(target=lambda: log.extend(launch.stderr), daemon=True).start()
     threading.Thread(target=lambda: launch.stdout.read(), daemon=True).start()
