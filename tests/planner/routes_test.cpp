@@ -62,6 +62,26 @@ TEST(Routes, ChoiceByNameThenScenarioLanesThenFirst) {
   EXPECT_FALSE(choose_route({}, "", {}));
 }
 
+TEST(Routes, PastTheSplitPointTheEgoIsOnEveryBranch) {
+  // 1 m into the junction the straight lane 2 is 0 m away and the left-turn arc 3 (its
+  // first chord) 8 cm: nearest_lane alone says lane 2, and the left turn (the scenario's route) would
+  // be lost until the ego had drifted onto the arc.
+  const map::LaneGraph lanes = junction();
+  std::string error;
+  const auto routes = route_candidates(lanes, {1.0, 0.0, 0.0, 10.0}, {}, &error);
+  ASSERT_EQ(routes.size(), 2u) << error;
+  EXPECT_EQ(routes[0].lane_ids, (std::vector<map::LaneId>{2, 4}));
+  EXPECT_EQ(routes[1].lane_ids, (std::vector<map::LaneId>{3, 5}));
+  EXPECT_EQ(routes[1].name, "left");
+  EXPECT_EQ(choose_route(routes, "", {3, 5}), 1u);
+  // Clearly on the arc (5 m along it) only the left turn remains.
+  const double a = -std::numbers::pi / 2 + 5.0 / 12.0;
+  const auto on_arc = route_candidates(
+      lanes, {12 * std::cos(a), 12 + 12 * std::sin(a), 5.0 / 12.0, 10.0}, {}, &error);
+  ASSERT_EQ(on_arc.size(), 1u);
+  EXPECT_EQ(on_arc[0].name, "left");
+}
+
 TEST(Routes, NoLaneNearTheEgoIsAnError) {
   const map::LaneGraph lanes = junction();
   std::string error;

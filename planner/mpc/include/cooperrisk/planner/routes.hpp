@@ -1,6 +1,10 @@
 #pragma once
 // Route candidates of an ego on a lane graph (paper Figure 3: turn left or go straight):
 // every path along successors from the lane the ego is on, each as a ReferencePath.
+// Where lanes split (at a junction's entry every connector starts at the same point) the
+// ego is on all of them: the paths from every lane as near as the nearest one (within
+// 25 cm; parallel lanes are a lane width apart) and heading its way (within 45 degrees)
+// are candidates, each path once.
 //
 // A candidate is named by its first turning lane ("left", "right"), else "straight";
 // repeated names get "#2", "#3" in path order. Paths shorter than requested end where
