@@ -37,3 +37,5 @@ add_test(NAME system_train_front_end
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/system/check_train_cli.py
          $<TARGET_FILE:cooperrisk> $<TARGET_EXISTS:cooperrisk-train>)
 set_tests_properties(system_train_front_end PROPERTIES LABELS system TIMEOUT 120)
+cooperrisk_add_gtest(eval_planning_run_test SOURCES planning_run_test.cpp
+                     LIBRARIES cooperrisk_planning_run LABELS unit)

@@ -55,6 +55,7 @@ DemoPlanning run_demo_planning(double sim_seconds, double snapshot_time_s) {
     collisions += m.events.size();
     j["closed_loop"][ego] = {{"collisions", m.events.size()},
                              {"mean_speed_mps", number_or_null(m.mean_speed_mps)},
+                             {"route_progress_mps", number_or_null(m.route_progress_mps)},
                              {"max_abs_jerk_mps3", number_or_null(m.max_abs_jerk_mps3)}};
   }
   j["closed_loop_collisions"] = collisions;

@@ -181,9 +181,10 @@ std::string metric_conventions_markdown() {
          "plans whose planned footprint intersects a ground-truth object at the same future "
          "time; `cr_risk_blind` the same MPC with risk weight 0 over the same states and "
          "maps.\n"
-         "* **collisions**, `progress_m`, `mean_speed_mps`: closed loop (V2X row only), the "
-         "CAVs driving the risk-aware plans: collision events with ground-truth objects, "
-         "metres driven and mean speed (mean over the CAVs).\n"
+         "* **collisions**, `progress_m`, `mean_speed_mps`, `route_progress_mps`: closed loop "
+         "(V2X row only), the CAVs driving the risk-aware plans: collision events with "
+         "ground-truth objects, metres driven, mean speed, and progress along the route each "
+         "CAV starts on per second (mean over the CAVs).\n"
          "* `latency_ms`: per stage as the nodes report it on v2x/status (mean and max wall "
          "time per tick on this machine).\n";
 }

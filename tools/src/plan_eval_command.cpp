@@ -91,6 +91,8 @@ nlohmann::ordered_json run_one(const PlanEvalOptions& o, const std::string& scen
                         {"objects_hit", m.objects_hit.size()},
                         {"mean_speed_mps", optional_number(m.mean_speed_mps)},
                         {"path_length_m", m.path_length_m},
+                        {"route_progress_m", optional_number(m.route_progress_m)},
+                        {"route_progress_mps", optional_number(m.route_progress_mps)},
                         {"max_abs_accel_mps2", optional_number(m.max_abs_accel_mps2)},
                         {"max_abs_jerk_mps3", optional_number(m.max_abs_jerk_mps3)}};
   }

@@ -94,19 +94,22 @@ nlohmann::json run_metrics_row(const RunLabels& labels, const PlanningResult& ru
   row["closed_loop_collisions"] = nullptr;
   row["progress_m"] = nullptr;
   row["mean_speed_mps"] = nullptr;
+  row["route_progress_mps"] = nullptr;
   row["max_abs_jerk_mps3"] = nullptr;
   if (closed != nullptr) {
     std::size_t collisions = 0;
-    std::vector<double> progress, speed, jerk;
+    std::vector<double> progress, speed, route_speed, jerk;
     for (const auto& [ego, m] : closed->driven) {
       collisions += m.events.size();
       progress.push_back(m.path_length_m);
       if (m.mean_speed_mps) speed.push_back(*m.mean_speed_mps);
+      if (m.route_progress_mps) route_speed.push_back(*m.route_progress_mps);
       if (m.max_abs_jerk_mps3) jerk.push_back(*m.max_abs_jerk_mps3);
     }
     row["closed_loop_collisions"] = collisions;
     row["progress_m"] = number_or_null(mean_of(progress));
     row["mean_speed_mps"] = number_or_null(mean_of(speed));
+    row["route_progress_mps"] = number_or_null(mean_of(route_speed));
     row["max_abs_jerk_mps3"] = number_or_null(max_of(jerk));
   }
   return row;

@@ -11,6 +11,10 @@
 namespace cooperrisk::eval {
 namespace {
 
+/// Farthest an ego may be from its lane's centre line for start_route [m] (the planner's
+/// route search uses the same).
+constexpr double kRouteMaxLaneDistanceM = 4.0;
+
 struct Stage {
   std::unique_ptr<risk::RiskNode> risk;
   std::vector<std::unique_ptr<planner::PlannerNode>> planners;
@@ -61,14 +65,49 @@ VariantResult score_plans(std::map<std::string, std::vector<msg::Plan>> plans_by
 }
 
 std::map<std::string, ClosedLoopMetrics> driven_metrics(const std::vector<msg::GroundTruth>& truth,
-                                                        const std::vector<std::string>& egos) {
+                                                        const std::vector<std::string>& egos,
+                                                        const std::map<std::string, map::Polyline>& routes) {
   std::map<std::string, ClosedLoopMetrics> driven;
   if (truth.empty()) return driven;
   for (const std::string& ego_id : egos) {
     const auto ego = find_ego(truth.front(), ego_id);
-    if (ego) driven[ego_id] = closed_loop_metrics(truth, ego->object_id);
+    if (!ego) continue;
+    const auto route = routes.find(ego_id);
+    driven[ego_id] = closed_loop_metrics(
+        truth, ego->object_id, {},
+        route != routes.end() ? std::optional(route->second) : std::nullopt);
   }
   return driven;
+}
+
+std::optional<map::Polyline> start_route(const map::LaneGraph& lanes, const msg::GroundTruth& first,
+                                         const std::string& ego_id,
+                                         const std::set<map::LaneId>& route_lanes, double distance_m) {
+  const auto ego = std::find_if(first.objects.begin(), first.objects.end(),
+                                [&](const msg::GroundTruthObject& o) { return o.agent_id == ego_id; });
+  if (ego == first.objects.end()) return std::nullopt;
+  const auto start = lanes.nearest_lane({ego->box.x_m, ego->box.y_m}, kRouteMaxLaneDistanceM,
+                                        map::HeadingHint{ego->box.yaw_rad});
+  if (!start) return std::nullopt;
+  // From the ego's lane along the successor that is a route lane (the first one without
+  // route lanes); the route ends where none is, at a lane seen before, or past distance_m.
+  std::vector<map::Point2> points;
+  std::set<map::LaneId> seen;
+  double length_m = 0.0;
+  for (const map::Lane* lane = lanes.lane(start->lane_id); lane != nullptr;) {
+    seen.insert(lane->id);
+    points.insert(points.end(), lane->centre.points().begin(), lane->centre.points().end());
+    length_m += lane->centre.length_m();
+    if (length_m >= distance_m) break;
+    const map::Lane* next = nullptr;
+    for (const map::LaneId id : lane->successors) {
+      if (seen.contains(id) || (!route_lanes.empty() && !route_lanes.contains(id))) continue;
+      next = lanes.lane(id);
+      break;
+    }
+    lane = next;
+  }
+  return map::Polyline::create(std::move(points));  // joins: consecutive duplicates dropped
 }
 
 std::vector<std::string> scenario_cavs(const sim::ScenarioConfig& scenario) {
@@ -121,7 +160,9 @@ PlanningResult run_planning(const PlanningSettings& settings) {
   std::map<std::string, std::set<map::LaneId>> routes;  // per CAV: its scenario route
   for (const std::string& cav : cavs) routes[cav] = planner::scenario_route_lanes(scenario, cav);
   const PlanningNodeConfigs nodes = planning_node_configs(settings, cavs);
+  std::optional<map::LaneGraph> lanes;  // the world's, for the routes' progress
   pipeline.add_nodes = [&](bus::Bus& bus, const sim::WorldSource& world) {
+    if (world.lane_graph() != nullptr) lanes = *world.lane_graph();
     auto stage = std::make_shared<Stage>();
     const risk::RiskNodeConfig& rc = nodes.risk;
     stage->risk = std::make_unique<risk::RiskNode>(
@@ -180,7 +221,13 @@ PlanningResult run_planning(const PlanningSettings& settings) {
     VariantResult& v = result.variants[variant.name];
     v = score_plans(std::move(v.plans_by_ego), result.truth, settings.collision);
   }
-  result.driven = driven_metrics(result.truth, cavs);
+  std::map<std::string, map::Polyline> driven_routes;
+  for (const std::string& cav : cavs) {
+    if (!lanes || result.truth.empty()) break;
+    if (auto route = start_route(*lanes, result.truth.front(), cav, routes[cav]))
+      driven_routes.emplace(cav, std::move(*route));
+  }
+  result.driven = driven_metrics(result.truth, cavs, driven_routes);
   return result;
 }
 

@@ -30,7 +30,7 @@ struct RunLabels {
 };
 
 /// The row of `run`. Closed-loop keys (closed_loop_collisions, progress_m,
-/// mean_speed_mps, max_abs_jerk_mps3) are of `closed_loop` (null when it is nullptr): pass
+/// mean_speed_mps, route_progress_mps, max_abs_jerk_mps3) are of `closed_loop` (null when it is nullptr): pass
 /// `&run` for a closed-loop run, another run's result when that one drove.
 [[nodiscard]] nlohmann::json run_metrics_row(const RunLabels& labels, const PlanningResult& run,
                                              const PlanningResult* closed_loop);

@@ -23,11 +23,13 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "cooperrisk/eval/perception_pipeline.hpp"
 #include "cooperrisk/eval/planning_metrics.hpp"
+#include "cooperrisk/map/lane_graph.hpp"
 #include "cooperrisk/planner/planner_node.hpp"
 #include "cooperrisk/risk/risk_node.hpp"
 
@@ -133,9 +135,24 @@ struct PlanningResult {
                                         const PlanCollisionConfig& collision);
 
 /// What each of `egos` drove over `truth` (closed_loop_metrics of its truth object, found
-/// by agent id in the first frame; an ego absent there is left out).
+/// by agent id in the first frame; an ego absent there is left out), with the progress
+/// along `routes[ego]` where given.
 [[nodiscard]] std::map<std::string, ClosedLoopMetrics> driven_metrics(
-    const std::vector<msg::GroundTruth>& truth, const std::vector<std::string>& egos);
+    const std::vector<msg::GroundTruth>& truth, const std::vector<std::string>& egos,
+    const std::map<std::string, map::Polyline>& routes = {});
+
+/// The route an ego starts on, as one polyline (its lanes' centre lines joined): from
+/// the lane nearest its pose in `first` (heading-matched, within 4 m) along the successors
+/// that are in `route_lanes` (the scenario's route, planner::scenario_route_lanes; without
+/// any, the first successor), until no successor qualifies, a lane repeats (a roundabout
+/// is left, not circled) or `distance_m` is covered. Nullopt when the ego is not in
+/// `first` or no lane is near it. Beyond the route's end, progress is measured along its
+/// last segment's extension (Polyline::project).
+[[nodiscard]] std::optional<map::Polyline> start_route(const map::LaneGraph& lanes,
+                                                       const msg::GroundTruth& first,
+                                                       const std::string& ego_id,
+                                                       const std::set<map::LaneId>& route_lanes,
+                                                       double distance_m = 1000.0);
 
 /// The pipeline run_planning() runs: settings.pipeline with its scenario loaded (from
 /// scenario_file, if set) and one fusion node of mode `perception` on the default topics.
