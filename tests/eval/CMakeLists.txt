@@ -38,4 +38,4 @@ add_test(NAME system_train_front_end
          $<TARGET_FILE:cooperrisk> $<TARGET_EXISTS:cooperrisk-train>)
 set_tests_properties(system_train_front_end PROPERTIES LABELS system TIMEOUT 120)
 cooperrisk_add_gtest(eval_planning_run_test SOURCES planning_run_test.cpp
-                     LIBRARIES cooperrisk_planning_run LABELS unit)
+                     LIBRARIES cooperrisk_planning_run cooperrisk_test_lane_graphs LABELS unit)

@@ -3,7 +3,7 @@ cooperrisk_add_gtest(planner_risk_map_field_test PREFIXED SOURCES risk_map_field
                      LIBRARIES cooperrisk_planner LABELS unit)
 cooperrisk_add_gtest(planner_mpc_test PREFIXED SOURCES mpc_test.cpp reference_path_test.cpp
                      routes_test.cpp
-                     LIBRARIES cooperrisk_planner LABELS unit)
+                     LIBRARIES cooperrisk_planner cooperrisk_test_lane_graphs LABELS unit)
 cooperrisk_add_gtest(planner_node_test PREFIXED SOURCES planner_node_test.cpp
                      LIBRARIES cooperrisk_planner_node cooperrisk_world LABELS unit)
 

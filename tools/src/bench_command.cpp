@@ -75,6 +75,19 @@ std::string fmt(double v) {
   return o.str();
 }
 
+/// The ping/pong of one payload size and delivery with the options' round trips.
+PingPongSpec ping_pong_spec(const BenchOptions& o, const bus::DdsConfig& dds, std::size_t size,
+                            Delivery delivery) {
+  PingPongSpec spec;
+  spec.payload_bytes = size;
+  spec.round_trips = size >= 100'000 ? o.round_trips_large : o.round_trips_small;
+  spec.warmup = size >= 100'000 ? 10 : 100;
+  spec.delivery = delivery;
+  spec.dds = dds;
+  spec.dds_config_path = o.dds_config_path;
+  return spec;
+}
+
 // The whole measurement: {"settings", "ddsperf": [...], "bus": [...], "fastdds_native": [...]}.
 nlohmann::json measure_bus(const BenchOptions& o) {
   const bool progress = o.progress || !o.json;
@@ -121,15 +134,9 @@ nlohmann::json measure_bus(const BenchOptions& o) {
     const std::string twin = delivery == Delivery::kSpin ? "waitset" : "listener";
     for (std::size_t size : o.sizes) {
       for (const auto& p : pairs) {
-        PingPongSpec spec;
+        PingPongSpec spec = ping_pong_spec(o, dds, size, delivery);
         spec.local = p.local;
         spec.remote = p.remote;
-        spec.payload_bytes = size;
-        spec.round_trips = size >= 100'000 ? o.round_trips_large : o.round_trips_small;
-        spec.warmup = size >= 100'000 ? 10 : 100;
-        spec.delivery = delivery;
-        spec.dds = dds;
-        spec.dds_config_path = o.dds_config_path;
         if (progress) std::cerr << p.name << " " << delivery_name << " " << size << " B ...\n";
         nlohmann::json row = {{"pair", p.name}, {"delivery", delivery_name}, {"payload_bytes", size}};
         try {
@@ -153,13 +160,7 @@ nlohmann::json measure_bus(const BenchOptions& o) {
     for (const auto& [delivery, delivery_name] : deliveries) {
       const char* mode = bus::to_string(native_mode_of(delivery));
       for (std::size_t size : o.sizes) {
-        PingPongSpec spec;
-        spec.payload_bytes = size;
-        spec.round_trips = size >= 100'000 ? o.round_trips_large : o.round_trips_small;
-        spec.warmup = size >= 100'000 ? 10 : 100;
-        spec.delivery = delivery;
-        spec.dds = dds;
-        spec.dds_config_path = o.dds_config_path;
+        const PingPongSpec spec = ping_pong_spec(o, dds, size, delivery);
         if (progress) std::cerr << "fastdds native " << mode << " " << size << " B ...\n";
         nlohmann::json row = {{"pair", "fastdds native"}, {"delivery", mode}, {"payload_bytes", size}};
         try {
