@@ -131,7 +131,7 @@ nlohmann::json measure_bus(const BenchOptions& o) {
   }
   for (const auto& [delivery, delivery_name] : deliveries) {
     // Our spin delivery hops threads like ddsperf's waitset; receive-thread like its listener.
-    const std::string twin = delivery == Delivery::kSpin ? "waitset" : "listener";
+    const std::string twin = bus::to_string(native_mode_of(delivery));
     for (std::size_t size : o.sizes) {
       for (const auto& p : pairs) {
         PingPongSpec spec = ping_pong_spec(o, dds, size, delivery);

@@ -5,15 +5,12 @@
 #include <stdexcept>
 
 #include "cooperrisk/core/config.hpp"
+#include "cooperrisk/planner/routes.hpp"
 #include "cooperrisk/planner/scenario_route.hpp"
 #include "cooperrisk/prediction/registry.hpp"
 
 namespace cooperrisk::eval {
 namespace {
-
-/// Farthest an ego may be from its lane's centre line for start_route [m] (the planner's
-/// route search uses the same).
-constexpr double kRouteMaxLaneDistanceM = 4.0;
 
 struct Stage {
   std::unique_ptr<risk::RiskNode> risk;
@@ -86,7 +83,8 @@ std::optional<map::Polyline> start_route(const map::LaneGraph& lanes, const msg:
   const auto ego = std::find_if(first.objects.begin(), first.objects.end(),
                                 [&](const msg::GroundTruthObject& o) { return o.agent_id == ego_id; });
   if (ego == first.objects.end()) return std::nullopt;
-  const auto start = lanes.nearest_lane({ego->box.x_m, ego->box.y_m}, kRouteMaxLaneDistanceM,
+  const auto start = lanes.nearest_lane({ego->box.x_m, ego->box.y_m},
+                                        planner::RouteSearch{}.max_lane_distance_m,
                                         map::HeadingHint{ego->box.yaw_rad});
   if (!start) return std::nullopt;
   // From the ego's lane along the successor that is a route lane (the first one without
