@@ -18,8 +18,10 @@
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -237,8 +239,11 @@ INSTANTIATE_TEST_SUITE_P(Vendors, AccessControl,
 
 // --- encryption ----------------------------------------------------------------------
 
-/// Every frame on the loopback interface while it lives (AF_PACKET; needs
-/// CAP_NET_RAW). `ok()` is false when the socket could not be opened.
+/// Watches every frame on the loopback interface while it lives (AF_PACKET;
+/// needs CAP_NET_RAW) for the strings it was told to watch. Each frame is
+/// matched as it arrives and then dropped: the whole suite's loopback traffic
+/// passes here, so nothing is kept and the receiving thread never waits on a
+/// search. `ok()` is false when the socket could not be opened.
 class LoopbackCapture {
  public:
   LoopbackCapture() {
@@ -250,6 +255,12 @@ class LoopbackCapture {
     address.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
     timeval timeout{0, 50'000};
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    // A deep queue so a busy machine does not overflow it (FORCE: root may go
+    // past rmem_max; the plain option is the fallback).
+    const int queue_bytes = 32 << 20;
+    if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &queue_bytes, sizeof queue_bytes) != 0) {
+      ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &queue_bytes, sizeof queue_bytes);
+    }
     if (::bind(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
       ::close(fd_);
       fd_ = -1;
@@ -260,8 +271,11 @@ class LoopbackCapture {
       while (!stop_) {
         const ssize_t n = ::recv(fd_, frame.data(), frame.size(), 0);
         if (n <= 0) continue;
+        const std::string_view bytes(frame.data(), static_cast<std::size_t>(n));
         std::lock_guard lock(mutex_);
-        bytes_.append(frame.data(), static_cast<std::size_t>(n));
+        for (auto& [text, seen] : watched_) {
+          if (!seen && bytes.find(text) != std::string_view::npos) seen = true;
+        }
       }
     });
   }
@@ -274,32 +288,50 @@ class LoopbackCapture {
   LoopbackCapture& operator=(const LoopbackCapture&) = delete;
 
   [[nodiscard]] bool ok() const { return fd_ >= 0; }
-  [[nodiscard]] bool contains(const std::string& marker) {
+  /// Frames from now on are searched for `text`.
+  void watch(const std::string& text) {
     std::lock_guard lock(mutex_);
-    return bytes_.find(marker) != std::string::npos;
+    watched_.emplace_back(text, false);
   }
-  [[nodiscard]] std::size_t size() {
+  /// True once a frame since `watch(text)` held `text`.
+  [[nodiscard]] bool seen(const std::string& text) {
     std::lock_guard lock(mutex_);
-    return bytes_.size();
+    return std::any_of(watched_.begin(), watched_.end(),
+                       [&](const auto& entry) { return entry.first == text && entry.second; });
   }
-  /// Sends a datagram with a fresh sentinel to 127.0.0.1 and waits until the
-  /// capture saw it: every frame sent before is then in the capture too.
+  /// Frames the kernel dropped because the queue was full, since the last call.
+  [[nodiscard]] unsigned dropped_since_last_call() const {
+    tpacket_stats stats{};
+    socklen_t size = sizeof stats;
+    if (::getsockopt(fd_, SOL_PACKET, PACKET_STATISTICS, &stats, &size) != 0) return 0;
+    return stats.tp_drops;
+  }
+  /// Sends datagrams with a fresh sentinel to 127.0.0.1 (again every 100 ms)
+  /// until the capture saw one: every frame sent before it has then been
+  /// matched, or counted as dropped.
   [[nodiscard]] bool flush() {
     const std::string sentinel = "CAPTURE_SENTINEL_" + std::to_string(::getpid()) + "_" +
                                  std::to_string(++sentinels_);
+    watch(sentinel);
     const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
     sockaddr_in to{};
     to.sin_family = AF_INET;
     to.sin_port = htons(9);  // discard
     to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::sendto(fd, sentinel.data(), sentinel.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
-    ::close(fd);
-    const auto end = std::chrono::steady_clock::now() + 5s;
-    while (std::chrono::steady_clock::now() < end) {
-      if (contains(sentinel)) return true;
+    const auto end = std::chrono::steady_clock::now() + 10s;
+    auto next_send = std::chrono::steady_clock::now();
+    bool arrived = false;
+    while (!arrived && std::chrono::steady_clock::now() < end) {
+      if (std::chrono::steady_clock::now() >= next_send) {
+        ::sendto(fd, sentinel.data(), sentinel.size(), 0, reinterpret_cast<sockaddr*>(&to),
+                 sizeof to);
+        next_send += 100ms;
+      }
       std::this_thread::sleep_for(1ms);
+      arrived = seen(sentinel);
     }
-    return false;
+    ::close(fd);
+    return arrived;
   }
 
  private:
@@ -308,7 +340,7 @@ class LoopbackCapture {
   std::atomic<bool> stop_{false};
   std::thread thread_;
   std::mutex mutex_;
-  std::string bytes_;
+  std::vector<std::pair<std::string, bool>> watched_;
 };
 
 struct WirePair {
@@ -359,17 +391,29 @@ TEST_P(Encryption, NoPlaintextOfThePayloadOnTheWire) {
     auto writer = open_bus(GetParam().writer, "plain_writer", open_domain());
     auto reader = open_bus(GetParam().reader, "plain_reader", open_domain());
     const std::string marker = "PLAINTEXT_MARKER_OPEN_" + pid;
+    capture.watch(marker);
     ASSERT_TRUE(deliver(*writer, *reader, marker));
     ASSERT_TRUE(capture.flush());
-    ASSERT_TRUE(capture.contains(marker))
-        << "the capture did not see an unencrypted sample (" << capture.size() << " bytes)";
+    ASSERT_TRUE(capture.seen(marker)) << "the capture did not see an unencrypted sample";
   }
   auto writer = secured_bus(GetParam().writer, "risk");
   auto reader = secured_bus(GetParam().reader, "observer");
-  const std::string marker = "PLAINTEXT_MARKER_SECURED_" + pid;
-  ASSERT_TRUE(deliver(*writer, *reader, marker)) << "the secured sample did not arrive";
-  ASSERT_TRUE(capture.flush());
-  EXPECT_FALSE(capture.contains(marker)) << "the payload crossed the wire in plaintext";
+  // A window in which the kernel dropped frames proves nothing (the plaintext
+  // could have been among them): such a window is tried again, a fresh marker
+  // each time, and the test needs one window without drops.
+  constexpr int kWindows = 3;
+  for (int window = 1; window <= kWindows; ++window) {
+    const std::string marker = "PLAINTEXT_MARKER_SECURED_" + pid + "_" + std::to_string(window);
+    capture.watch(marker);
+    (void)capture.dropped_since_last_call();
+    ASSERT_TRUE(deliver(*writer, *reader, marker)) << "the secured sample did not arrive";
+    ASSERT_TRUE(capture.flush()) << "the capture's own sentinel never came back";
+    EXPECT_FALSE(capture.seen(marker)) << "the payload crossed the wire in plaintext";
+    const unsigned dropped = capture.dropped_since_last_call();
+    if (dropped == 0) return;
+    std::cerr << "capture window " << window << " dropped " << dropped << " frames\n";
+  }
+  FAIL() << "every one of " << kWindows << " capture windows dropped frames";
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, Encryption,
