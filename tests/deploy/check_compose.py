@@ -169,6 +169,13 @@ else:
     for exe in set(kinds):
         out = subprocess.run(["readelf", "-d", executables[exe]], capture_output=True, text=True).stdout
         needed |= set(re.findall(r"\(NEEDED\)\s+Shared library: \[(.+?)\]", out))
+    # The image builds with CMAKE_BUILD_TYPE=Release. A sanitizer build (the asan preset)
+    # needs other libraries: its runtime, and 69 more (measured: PCL's visualisation
+    # stack with Qt, X11 and GLEW, Boost) that the release build's --as-needed link
+    # leaves out. Its NEEDED set says nothing about the image's.
+    if any(re.match(r"lib(asan|ubsan|tsan|lsan)\.so", lib) for lib in needed):
+        print("Dockerfile: library check skipped, the executables are a sanitizer build")
+        needed = set()
     ldd = {}
     for exe in set(kinds):
         for m in re.finditer(r"^\s*(\S+) => (\S+)", subprocess.run(["ldd", executables[exe]], capture_output=True,

@@ -50,15 +50,18 @@ deployments = deploy / "deployments"
 problems = []
 
 
+# An `asan` preset build (the binaries link libasan).
+sanitized = "libasan" in subprocess.run(["ldd", cooperrisk], capture_output=True, text=True).stdout
+
+
 def process_env():
-    """The environment of every process. Under AddressSanitizer (an `asan` preset build)
-    freed blocks wait in a quarantine (256 MiB per process by default) before they are
-    reused, so resident memory grows by design until it is full: the soak's processes
-    run without it, so that the memory check sees the program's own growth. Every
-    other ASan check stays on; use-after-free detection is the rest of the suite's."""
+    """The environment of every process. Under AddressSanitizer freed blocks wait in a
+    quarantine (256 MiB per process by default) before they are reused, so resident
+    memory grows by design until it is full: the soak's processes run without it, so
+    that the memory check sees the program's own growth. Every other ASan check stays
+    on; use-after-free detection is the rest of the suite's."""
     env = dict(os.environ)
-    linked = subprocess.run(["ldd", cooperrisk], capture_output=True, text=True).stdout
-    if "libasan" in linked:
+    if sanitized:
         options = [o for o in env.get("ASAN_OPTIONS", "").split(":") if o]
         env["ASAN_OPTIONS"] = ":".join(options + ["quarantine_size_mb=0", "thread_local_quarantine_size_kb=0"])
     return env
@@ -238,7 +241,10 @@ with tempfile.TemporaryDirectory() as tmp:
                               "n": len(rows)}
             if not middle or not end:
                 problems.append(f"{topic}: no end-to-end latencies ({len(rows)} plans)")
-            elif p99(end) > 2 * p99(middle) + 5:
+            elif p99(end) > 2 * p99(middle) + 5 and not sanitized:
+                # Under the sanitizers the processes need 2-3x the CPU, more than two
+                # cores have at 10 Hz with 100 participants: the queues grow, so the
+                # latency's stability says nothing there (reported, not checked).
                 problems.append(f"{topic}: end-to-end p99 rose from {p99(middle):.1f} to {p99(end):.1f} ms")
 
     peer_ticks = [r["followers_min_ticks"] for r in peer_results]
@@ -250,6 +256,7 @@ with tempfile.TemporaryDirectory() as tmp:
               "peer_processes": len(sizes),
               "peers": peers, "peer_ticks_min": min(peer_ticks, default=None), "counts": counts,
               "memory": memory, "latency": latency,
+              "latency_checked": not sanitized,
               "end_to_end": summary.get("end_to_end"), "problems": problems}
     text = json.dumps(result, indent=1)
     if report_file:
