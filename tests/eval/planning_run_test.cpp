@@ -8,6 +8,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "cooperrisk/planner/mpc.hpp"
+#include "cooperrisk/risk/risk_node.hpp"
 #include "junction_lane_graph.hpp"
 
 namespace cooperrisk::eval {
@@ -26,6 +28,13 @@ msg::GroundTruth frame_with(std::int64_t stamp_ns, double x, double y, double ya
   ego.box = {x, y, 0.8, 4.5, 1.8, 1.6, yaw};
   g.objects.push_back(ego);
   return g;
+}
+
+// The risk service rates severity for an ego at the speed the planners drive up to
+// (risk_node.hpp): the two defaults live in two processes' configs and must agree.
+TEST(PlanningDefaults, TheMapsRateSeverityAtThePlannersDesiredSpeed) {
+  EXPECT_EQ(risk::RiskNodeConfig{}.severity_min_ego_speed_mps,
+            planner::MpcConfig{}.desired_speed_mps);
 }
 
 TEST(StartRoute, ThePlannersChoiceFromTheFirstPoseAsOnePolyline) {

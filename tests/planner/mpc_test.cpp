@@ -120,8 +120,11 @@ TEST(Mpc, WithoutRiskConvergesToDesiredSpeedAndPath) {
 }
 
 TEST(Mpc, StaticRiskBlobOnThePathMakesThePlanSlowDownOrSwerve) {
+  // The paper's cost, free to swerve: the corridor's case is the next test (held within
+  // 1 m of its lane, this plan instead speeds past the blob: less time in its risk).
   MpcConfig config;
   config.desired_speed_mps = 10.0;
+  config.q_corridor = 0.0;
   MpcConfig blind_config = config;
   blind_config.risk_weight = 0.0;
   const MpcPlanner aware(config), blind(blind_config);
@@ -154,10 +157,11 @@ TEST(Mpc, TheCorridorKeepsThePlanOnTheRoad) {
   // The blob of the test above, which the plan clears by swerving several metres
   // without a corridor: with a 1 m corridor it stays close to its lane, and still takes
   // less risk than the risk-blind plan.
-  MpcConfig config;
+  MpcConfig config;  // the default corridor: 1 m, 1000
   config.desired_speed_mps = 10.0;
-  MpcConfig wide = config;  // no corridor (the default)
-  config.q_corridor = 1000.0;
+  ASSERT_EQ(config.q_corridor, 1000.0);
+  MpcConfig wide = config;
+  wide.q_corridor = 0.0;  // the paper's cost: no corridor
   MpcConfig blind_config = config;
   blind_config.risk_weight = 0.0;
   const ReferencePath path = straight();

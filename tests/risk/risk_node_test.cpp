@@ -261,6 +261,7 @@ TEST_F(RiskNodeFixture, EgoSpeedComesFromTheGroundTruthElseFromPoseDifferences) 
   // A standing car 10 m ahead: the faster the ego, the larger Delta-v and the risk there.
   RiskNodeConfig c;
   c.ego_speed = EgoSpeedSource::kPoseDifference;
+  c.severity_min_ego_speed_mps = 0.0;  // the measured speed only
   auto node = make_node(c);
   views_pub.publish(view_of("cav1", 0, {car(1, 10.0, 0.0, 0.0, 0)}, 0.0));
   drain();
@@ -276,7 +277,8 @@ TEST_F(RiskNodeFixture, EgoSpeedComesFromTheGroundTruthElseFromPoseDifferences) 
   // From the ground truth: 10 m/s from the first view on, the same map as above.
   node.reset();
   restart_fusion_writer();
-  node = make_node();
+  c.ego_speed = EgoSpeedSource::kGroundTruth;
+  node = make_node(c);
   publish_truth(0, {{"cav1", 10.0}});
   drain();
   views_pub.publish(view_of("cav1", 0, {car(1, 10.0, 0.0, 0.0, 0)}, 0.0));
@@ -285,6 +287,40 @@ TEST_F(RiskNodeFixture, EgoSpeedComesFromTheGroundTruthElseFromPoseDifferences) 
   EXPECT_EQ(node->counters().ego_speed_unknown, 0u);
   EXPECT_EQ(node->counters().ego_speed_from_poses, 0u);
   EXPECT_NEAR(cell_at(maps[2], 0, 10.1, 0.1), moving, 1e-4 * moving);
+}
+
+TEST_F(RiskNodeFixture, SeverityIsRatedForAnEgoAtLeastAsFastAsTheFloor) {
+  // A standing ego behind a standing car: with the default floor (10 m/s) the map is
+  // the one of an ego at 10 m/s; an ego faster than the floor keeps its own speed.
+  const auto map_for = [&](double ego_speed, double floor_mps) {
+    RiskNodeConfig c;
+    c.severity_min_ego_speed_mps = floor_mps;
+    restart_fusion_writer();
+    auto node = make_node(c);
+    const std::uint64_t tick = maps.size() + 1;
+    publish_truth(tick, {{"cav1", ego_speed}});
+    drain();
+    views_pub.publish(view_of("cav1", tick, {car(1, 10.0, 0.0, 0.0, stamp_of(tick))}, 0.0));
+    drain();
+    EXPECT_EQ(node->counters().ego_speed_unknown, 0u);
+    return cell_at(maps.back(), 0, 10.1, 0.1);
+  };
+  const double floor = RiskNodeConfig{}.severity_min_ego_speed_mps;
+  ASSERT_EQ(floor, 10.0);
+  const double standing_measured = map_for(0.0, 0.0);
+  const double standing = map_for(0.0, floor);
+  const double at_floor = map_for(10.0, 0.0);
+  const double faster = map_for(14.0, floor);
+  EXPECT_NEAR(standing, at_floor, 1e-9 * at_floor);
+  EXPECT_GT(standing, 2.0 * standing_measured);
+  EXPECT_NEAR(faster, map_for(14.0, 0.0), 1e-9 * faster);
+  EXPECT_GT(faster, standing);
+
+  RiskNodeConfig bad;
+  bad.severity_min_ego_speed_mps = kNan;
+  EXPECT_NE(validate(bad)->find("severity_min_ego_speed_mps"), std::string::npos);
+  bad.severity_min_ego_speed_mps = -1.0;
+  EXPECT_NE(validate(bad)->find("severity_min_ego_speed_mps"), std::string::npos);
 }
 
 TEST_F(RiskNodeFixture, OnlyTheConfiguredEgosAreServed) {

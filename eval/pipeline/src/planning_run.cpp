@@ -122,6 +122,8 @@ PlanningNodeConfigs planning_node_configs(const PlanningSettings& settings,
   nodes.risk.wait_for = {"fusion"};
   nodes.risk.predictor = settings.predictor;
   nodes.risk.risk = settings.risk;
+  // The maps rate severity for an ego at the speed the plans drive up to.
+  nodes.risk.severity_min_ego_speed_mps = settings.planner.mpc.desired_speed_mps;
   for (std::size_t v = 0; v < settings.variants.size(); ++v) {
     const PlannerVariant& variant = settings.variants[v];
     for (const std::string& ego : cavs) {

@@ -57,6 +57,10 @@ std::optional<std::string> validate(const RiskNodeConfig& config) {
     return "ego_speed_max_age_s = " + std::to_string(config.ego_speed_max_age_s) +
            ", expected in [0, 10] s";
   }
+  if (!(config.severity_min_ego_speed_mps >= 0.0 && config.severity_min_ego_speed_mps <= 70.0)) {
+    return "severity_min_ego_speed_mps = " + std::to_string(config.severity_min_ego_speed_mps) +
+           ", expected in [0, 70] m/s";
+  }
   if (auto e = validate(config.risk)) return e;      // "risk.<key> ..."
   if (auto e = validate(config.risk_map)) return e;  // "risk_map.<key> ..."
   return std::nullopt;
@@ -118,7 +122,9 @@ void RiskNode::process_view(const msg::FusedObjects& view) {
 }
 
 void RiskNode::serve(const msg::FusedObjects& view, EgoCounters& ego, Timing& timing) {
-  const EgoState ego_state{0.0, 0.0, 0.0, ego_speed_of(view)};  // the ego frame's origin
+  // The ego frame's origin, at the speed the maps rate severity for.
+  const EgoState ego_state{0.0, 0.0, 0.0,
+                           std::max(ego_speed_of(view), config_.severity_min_ego_speed_mps)};
   prediction::PredictionInput input;
   input.ego_id = view.ego_id;
   input.stamp_ns = view.stamp_ns;

@@ -66,14 +66,15 @@ struct MpcConfig {
   double r_accel_rate = 1.0;
   double r_steer_rate = 10.0;
   /// The drivable corridor: q_corridor * (|l| - corridor_half_width_m)^2 per step where
-  /// |l| exceeds it (not in the paper; added to the tracking term). Off by default
-  /// (q_corridor = 0): without it a plan may leave the road where that is cheaper than
-  /// braking (3 m aside costs q_l * 9 per step, slowing from v* up to q_v * v*^2), but
-  /// with it the risk-aware CAVs collided in closed loop, because a stopped ego's risk
-  /// maps rate a stopped car ahead low (planner/README.md, "The corridor").
-  /// 1 m and 1000 keep a 1.8 m car within about 0.1 m of its 3.5 m lane.
+  /// |l| exceeds it (not in the paper; added to the tracking term). Without it a plan
+  /// leaves the road where that is cheaper than braking (3 m aside costs q_l * 9 per
+  /// step, slowing from v* up to q_v * v*^2): in closed loop the CAVs drove around
+  /// queues off the road. With it they brake behind stopped cars, which the risk maps
+  /// rate by the planners' desired speed (risk node severity_min_ego_speed_mps).
+  /// 1 m and 1000 keep a 1.8 m car within about 0.1 m of its 3.5 m lane
+  /// (planner/README.md, "The corridor"); q_corridor = 0 is the paper's cost.
   double corridor_half_width_m = 1.0;
-  double q_corridor = 0.0;
+  double q_corridor = 1000.0;
   /// Weight of V^h in J; 0 = the risk-blind baseline. 30: with the default risk field
   /// a car ahead outweighs the speed term well before contact (planner/README.md: open
   /// loop CR of the shipped scenarios against 1, 5, 10, 20, 30, 100).

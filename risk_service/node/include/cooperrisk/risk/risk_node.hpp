@@ -91,6 +91,12 @@ struct RiskNodeConfig {
   /// A ground-truth speed is used for views stamped within this of it [s, sim time]:
   /// one and a half ticks at 10 Hz.
   double ego_speed_max_age_s = 0.15;
+  /// The maps rate each participant's severity (Delta-v, Eq. 5) for an ego at least
+  /// this fast [m/s]: the maps are read by a plan that drives up to the planners'
+  /// desired speed, so a standing ego must see a standing car ahead as it would hit
+  /// it at that speed, not as harmless (Delta-v = 0). The planners' default
+  /// mpc.desired_speed_mps (a test keeps them equal); 0 = the measured speed only.
+  double severity_min_ego_speed_mps = 10.0;
   std::string fused_objects_topic = "v2x/fused_objects";
   std::string predictions_topic = "v2x/predictions";
   std::string risk_map_topic = "v2x/risk_map";
@@ -111,6 +117,9 @@ struct RiskNodeConfig {
     v("ego_speed", ego_speed, "ground_truth (else pose differences) or pose_difference");
     v("ego_speed_max_age_s", ego_speed_max_age_s,
       "largest stamp difference of a ground-truth ego speed and a view [s]");
+    v("severity_min_ego_speed_mps", severity_min_ego_speed_mps,
+      "the maps rate severity for an ego at least this fast (the planners' desired speed) "
+      "[m/s]; 0 = measured speed");
     v("fused_objects_topic", fused_objects_topic, "input: the fusion server's views");
     v("predictions_topic", predictions_topic, "output: PredictionSet per ego");
     v("risk_map_topic", risk_map_topic, "output: RiskMap per ego");
