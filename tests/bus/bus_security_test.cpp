@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -299,11 +300,12 @@ class LoopbackCapture {
     return std::any_of(watched_.begin(), watched_.end(),
                        [&](const auto& entry) { return entry.first == text && entry.second; });
   }
-  /// Frames the kernel dropped because the queue was full, since the last call.
-  [[nodiscard]] unsigned dropped_since_last_call() const {
+  /// Frames the kernel dropped because the queue was full, since the last call; nullopt
+  /// when the kernel does not say (then no window can be shown to be complete).
+  [[nodiscard]] std::optional<unsigned> dropped_since_last_call() const {
     tpacket_stats stats{};
     socklen_t size = sizeof stats;
-    if (::getsockopt(fd_, SOL_PACKET, PACKET_STATISTICS, &stats, &size) != 0) return 0;
+    if (::getsockopt(fd_, SOL_PACKET, PACKET_STATISTICS, &stats, &size) != 0) return std::nullopt;
     return stats.tp_drops;
   }
   /// Sends datagrams with a fresh sentinel to 127.0.0.1 (again every 100 ms)
@@ -409,9 +411,10 @@ TEST_P(Encryption, NoPlaintextOfThePayloadOnTheWire) {
     ASSERT_TRUE(deliver(*writer, *reader, marker)) << "the secured sample did not arrive";
     ASSERT_TRUE(capture.flush()) << "the capture's own sentinel never came back";
     EXPECT_FALSE(capture.seen(marker)) << "the payload crossed the wire in plaintext";
-    const unsigned dropped = capture.dropped_since_last_call();
-    if (dropped == 0) return;
-    std::cerr << "capture window " << window << " dropped " << dropped << " frames\n";
+    const std::optional<unsigned> dropped = capture.dropped_since_last_call();
+    ASSERT_TRUE(dropped.has_value()) << "the kernel's drop count of the capture is unknown";
+    if (*dropped == 0) return;
+    std::cerr << "capture window " << window << " dropped " << *dropped << " frames\n";
   }
   FAIL() << "every one of " << kWindows << " capture windows dropped frames";
 }

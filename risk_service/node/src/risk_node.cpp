@@ -81,8 +81,11 @@ RiskNode::RiskNode(bus::Bus& bus, const RiskNodeConfig& config,
       status_pub_(bus.advertise<msg::Status>("v2x/status", bus::QoS::reliable())),
       views_sub_(bus.subscribe<msg::FusedObjects>(
           // Transient-local like the fusion node's writer: the newest view of every ego
-          // reaches us even when we matched after it was published.
-          config.fused_objects_topic, bus::QoS::latched(4),
+          // reaches us even when we matched after it was published. KEEP_LAST 1 per ego:
+          // a node behind its views (wall time, overloaded) serves each ego's newest view,
+          // not a backlog of older ones (lock-step runs publish one view per ego and tick
+          // and wait for the node).
+          config.fused_objects_topic, bus::QoS::latched(1),
           [this](const msg::FusedObjects& v, const bus::SampleInfo&) { process_view(v); })),
       truth_sub_(bus.subscribe<msg::GroundTruth>(
           "v2x/ground_truth", bus::QoS::reliable(),
