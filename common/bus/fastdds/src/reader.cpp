@@ -1,7 +1,6 @@
 #include "reader.hpp"
 
 #include <atomic>
-#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -28,9 +27,9 @@ namespace {
 /// Samples one drain() takes at most, so a flooding writer cannot keep the spinning
 /// thread in one reader; the rest is taken by the next spin.
 constexpr std::size_t kMaxSamplesPerDrain = 4096;
-/// Instances one sweep takes a sample of at most (take_and_deliver): bounds the
-/// converted copies held at once (16 risk maps are ~20 MB).
-constexpr std::size_t kMaxSweep = 16;
+/// Samples taken before delivering them in publication order (detail/publication_order.hpp):
+/// bounds the converted copies held at once (16 risk maps are ~20 MB).
+constexpr std::size_t kOrderBatch = 16;
 
 template <msg::Message T>
 class FastDdsReader final : public detail::ErasedReader,
@@ -126,40 +125,45 @@ class FastDdsReader final : public detail::ErasedReader,
     bool more = false;        ///< stopped at kMaxSamplesPerDrain with samples left
   };
 
-  /// Takes samples until the cache is empty (or kMaxSamplesPerDrain takes) and runs the
-  /// callback on each valid one. A keyed topic is taken in sweeps over its instances:
-  /// the oldest sample of each instance that has one (the cache's take_next_sample
-  /// would hand out every sample of one instance first: detail/publication_order.hpp),
-  /// delivered in publication order; the rest stay in the cache, where KEEP_LAST still
-  /// replaces them while the callbacks run. Returns early when the callback destroyed
-  /// this reader (spin mode), touching no member after that.
+  /// Takes samples until the cache is empty (or kMaxSamplesPerDrain takes), in batches
+  /// of kOrderBatch delivered in publication order, and runs the callback on each valid
+  /// one. Returns early when the callback destroyed this reader (spin mode), touching
+  /// no member after that.
   Drained take_and_deliver(dds::DataReader& reader) {
     Drained drained;
     bool destroyed = false;
     destroyed_flag_ = &destroyed;
     std::size_t takes = 0;
     while (takes < kMaxSamplesPerDrain) {
-      std::size_t count = 0;  // valid samples of this sweep, in batch_
-      std::size_t swept = 0;  // samples this sweep took
-      dds::InstanceHandle_t previous = dds::HANDLE_NIL;
-      while (count < kMaxSweep && takes < kMaxSamplesPerDrain) {
+      std::size_t count = 0;
+      bool empty = false;
+      while (count < kOrderBatch && takes < kMaxSamplesPerDrain) {
         dds::SampleInfo info;
-        if (batch_.size() == count) batch_.emplace_back();
-        const Took took = take_one(reader, previous, info, batch_[count].message, drained);
-        if (took == Took::kNothing) break;
-        ++takes;
-        ++swept;
-        previous = info.instance_handle;
-        if (took == Took::kSample) {
-          batch_[count].info = {info.source_timestamp.to_ns(), SystemClock::wall_now_ns()};
-          batch_[count].instance = info.instance_handle;
-          ++count;
+        ReturnCode_t result;
+        bool last_ok = true;
+        std::vector<std::string> errors;
+        {
+          DeserializeScope scope;  // Fast DDS deserializes inside take, on this thread
+          result = reader.take_next_sample(&wire_, &info);
+          last_ok = scope.last_ok();
+          errors = std::move(scope.errors());
         }
-        if (!keyed_) break;  // one instance: one sample at a time
-      }
-      if (swept == 0) {
-        destroyed_flag_ = nullptr;
-        return drained;  // NO_DATA: the cache is empty
+        for (auto& error : errors) {
+          rejected_.fetch_add(1, std::memory_order_relaxed);
+          ++drained.handled;
+          bus_.report_problem({spec_.topic, spec_.type, std::move(error)});
+        }
+        if (result != ReturnCode_t::RETCODE_OK) {
+          empty = true;  // NO_DATA: the cache is empty
+          break;
+        }
+        ++takes;
+        if (!info.valid_data || !last_ok) continue;  // dispose/unregister, or malformed
+        if (batch_.size() == count) batch_.emplace_back();
+        Taken& taken = batch_[count++];
+        convert(wire_, taken.message);
+        taken.info = {info.source_timestamp.to_ns(), SystemClock::wall_now_ns()};
+        taken.instance = info.instance_handle;
       }
       detail::publication_order(
           count, [this](std::size_t i) { return batch_[i].instance; },
@@ -170,49 +174,14 @@ class FastDdsReader final : public detail::ErasedReader,
         callback_(&batch_[i].message, batch_[i].info);
         if (destroyed) return drained;  // the callback destroyed this subscription
       }
+      if (empty) {
+        destroyed_flag_ = nullptr;
+        return drained;
+      }
     }
     destroyed_flag_ = nullptr;
     drained.more = true;
     return drained;
-  }
-
-  enum class Took {
-    kNothing,  ///< no (further) instance has a sample
-    kInvalid,  ///< a dispose/unregister, or a payload that did not deserialize
-    kSample,   ///< `out` holds the sample
-  };
-
-  /// Takes one sample: of a keyed topic the oldest of the first instance after
-  /// `previous` (HANDLE_NIL: the first) that has one, else the next. Deserialization
-  /// errors are counted and reported.
-  Took take_one(dds::DataReader& reader, const dds::InstanceHandle_t& previous,
-                dds::SampleInfo& info, T& out, Drained& drained) {
-    ReturnCode_t result;
-    bool last_ok = true;
-    std::vector<std::string> errors;
-    {
-      DeserializeScope scope;  // Fast DDS deserializes inside take, on this thread
-      if (keyed_) {
-        result = reader.take_next_instance(loaned_, loaned_infos_, 1, previous);
-        if (result == ReturnCode_t::RETCODE_OK) {
-          info = loaned_infos_[0];
-          if (info.valid_data) convert(loaned_[0], out);
-          (void)reader.return_loan(loaned_, loaned_infos_);
-        }
-      } else {
-        result = reader.take_next_sample(&wire_, &info);
-        if (result == ReturnCode_t::RETCODE_OK && info.valid_data) convert(wire_, out);
-      }
-      last_ok = scope.last_ok();
-      errors = std::move(scope.errors());
-    }
-    for (auto& error : errors) {
-      rejected_.fetch_add(1, std::memory_order_relaxed);
-      ++drained.handled;
-      bus_.report_problem({spec_.topic, spec_.type, std::move(error)});
-    }
-    if (result != ReturnCode_t::RETCODE_OK) return Took::kNothing;
-    return info.valid_data && last_ok ? Took::kSample : Took::kInvalid;
   }
 
   struct Taken {
@@ -228,10 +197,7 @@ class FastDdsReader final : public detail::ErasedReader,
   Bus& bus_;  // alive while we deliver: inside spin_once(), or checked (receive thread)
   dds::DataReader* reader_ = nullptr;
   WireOf<T> wire_;             // reused across takes: its buffers keep their capacity
-  const bool keyed_ = WireOf<T>::isKeyDefined();
-  dds::LoanableSequence<WireOf<T>> loaned_;  // keyed topics take on loan
-  dds::SampleInfoSeq loaned_infos_;
-  std::vector<Taken> batch_;   // reused likewise: the converted samples of one sweep
+  std::vector<Taken> batch_;   // likewise, the converted samples of one batch
   std::vector<std::size_t> order_;
   bool* destroyed_flag_ = nullptr;  // set while take_and_deliver() runs
   std::mutex receive_mutex_;        // one receive-thread delivery at a time

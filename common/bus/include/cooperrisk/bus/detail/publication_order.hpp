@@ -5,8 +5,7 @@
 // test WaitingSamplesOfManyKeysArriveInPublicationOrder). A subscriber slower than
 // its writers then serves the same key first on every drain and starves the others
 // (the risk service under load, one key per ego). The adapters deliver instead in
-// publication order: a merge of the per-instance runs by source timestamp (Fast DDS
-// takes one sample per instance and sweep; Cyclone a batch: docs/decisions/0004).
+// publication order: a merge of the per-instance runs by source timestamp.
 
 #include <cstddef>
 #include <cstdint>
