@@ -32,8 +32,6 @@ cooperrisk_add_gtest(msg_validate_test SOURCES msg/validate_test.cpp
                      LIBRARIES cooperrisk_msg LABELS unit)
 cooperrisk_add_gtest(bus_inproc_test SOURCES bus/inproc_bus_test.cpp
                      LIBRARIES cooperrisk_bus LABELS unit)
-cooperrisk_add_gtest(bus_publication_order_test SOURCES bus/publication_order_test.cpp
-                     LIBRARIES cooperrisk_bus LABELS unit)
 cooperrisk_add_gtest(bus_conformance_test SOURCES bus/bus_conformance_test.cpp
                      LIBRARIES cooperrisk_bus_factory LABELS bus)
 cooperrisk_add_gtest(bus_security_test SOURCES bus/bus_security_test.cpp

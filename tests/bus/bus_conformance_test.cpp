@@ -140,36 +140,6 @@ TEST_P(BusConformance, KeyedInstancesStaySeparateWithKeepLastOne) {
                               {"A", a2.stamp_ns}, {"B", b1.stamp_ns}, {"C", c1.stamp_ns}}));
 }
 
-// Samples of different keys waiting together are delivered in the order they were
-// published, not grouped by instance: a DDS cache hands out one instance's samples
-// before the next one's, so a subscriber slower than its writers (the risk service
-// under load, one key per ego) served the first ego's views and starved the other.
-TEST_P(BusConformance, WaitingSamplesOfManyKeysArriveInPublicationOrder) {
-  const std::string topic = unique_topic("status");
-  const QoS qos = QoS::reliable(8);
-  std::vector<std::string> got;
-  auto s = sub().subscribe<msg::Status>(topic, qos, [&](const msg::Status& m, const bus::SampleInfo&) {
-    got.push_back(m.node_name + std::to_string(m.stamp_ns - sample_status(0).stamp_ns));
-  });
-  auto p = pub().advertise<msg::Status>(topic, qos);
-  ASSERT_TRUE(wait_matched(p, s));
-  const std::vector<std::pair<const char*, int>> order = {
-      {"B", 1}, {"A", 1}, {"C", 1}, {"A", 2}, {"B", 2}, {"C", 2}, {"A", 3}, {"B", 3}};
-  std::vector<std::string> published;
-  for (const auto& [key, seed] : order) {
-    ASSERT_TRUE(p.publish(sample_status(seed, key)));
-    published.push_back(key + std::to_string(seed));
-  }
-  // Every sample waits in the subscriber's cache before the first is taken.
-  const auto end = std::chrono::steady_clock::now() + 15s;
-  while (s.available() < order.size() && std::chrono::steady_clock::now() < end) {
-    std::this_thread::yield();
-  }
-  ASSERT_EQ(s.available(), order.size());
-  ASSERT_TRUE(spin_until([&] { return got.size() >= order.size(); }));
-  EXPECT_EQ(got, published);
-}
-
 // wait_for_acknowledgments returns once the subscription has the sample.
 TEST_P(BusConformance, AcknowledgmentWaitReturnsOnceTheReaderHasTheSample) {
   const std::string topic = unique_topic("predictions");

@@ -8,7 +8,6 @@
 #include <utility>
 #include <vector>
 
-#include "cooperrisk/bus/detail/publication_order.hpp"
 #include "cooperrisk/core/clock.hpp"
 #include "qos_mapping.hpp"
 
@@ -121,12 +120,9 @@ std::size_t Reader::take_and_deliver(dds_entity_t reader, std::size_t limit) {
   struct Taken {
     PlainMessage message;
     SampleInfo info;
-    dds_instance_handle_t instance;
   };
   std::vector<Taken> taken;
   taken.reserve(kTakeBatch);
-  std::vector<std::size_t> order;
-  order.reserve(kTakeBatch);
   std::size_t delivered = 0;
   while (delivered < limit) {
     std::array<void*, kTakeBatch> samples{};  // all null: Cyclone lends the samples
@@ -138,17 +134,11 @@ std::size_t Reader::take_and_deliver(dds_entity_t reader, std::size_t limit) {
     for (dds_return_t i = 0; i < n; ++i) {
       // Invalid samples only carry instance state (disposed / no writers).
       if (!infos[i].valid_data) continue;
-      taken.push_back(
-          {type.from_c(samples[i]), {infos[i].source_timestamp, now}, infos[i].instance_handle});
+      taken.push_back({type.from_c(samples[i]), {infos[i].source_timestamp, now}});
     }
     // Back to Cyclone before the callbacks run: they may take long or publish.
     (void)dds_return_loan(reader, samples.data(), n);
-    // Cyclone hands out the batch grouped by instance (detail/publication_order.hpp).
-    detail::publication_order(
-        taken.size(), [&](std::size_t i) { return taken[i].instance; },
-        [&](std::size_t i) { return taken[i].info.source_stamp_ns; }, order);
-    for (const std::size_t i : order) {
-      Taken& t = taken[i];
+    for (auto& t : taken) {
       received.fetch_add(1, std::memory_order_relaxed);
       (*callback)(t.message.get(), t.info);
       ++delivered;

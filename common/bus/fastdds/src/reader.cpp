@@ -13,7 +13,6 @@
 
 #include "checked_type.hpp"
 #include "conversion.hpp"
-#include "cooperrisk/bus/detail/publication_order.hpp"
 #include "cooperrisk/core/clock.hpp"
 #include "qos_mapping.hpp"
 
@@ -27,9 +26,6 @@ namespace {
 /// Samples one drain() takes at most, so a flooding writer cannot keep the spinning
 /// thread in one reader; the rest is taken by the next spin.
 constexpr std::size_t kMaxSamplesPerDrain = 4096;
-/// Samples taken before delivering them in publication order (detail/publication_order.hpp):
-/// bounds the converted copies held at once (16 risk maps are ~20 MB).
-constexpr std::size_t kOrderBatch = 16;
 
 template <msg::Message T>
 class FastDdsReader final : public detail::ErasedReader,
@@ -125,70 +121,45 @@ class FastDdsReader final : public detail::ErasedReader,
     bool more = false;        ///< stopped at kMaxSamplesPerDrain with samples left
   };
 
-  /// Takes samples until the cache is empty (or kMaxSamplesPerDrain takes), in batches
-  /// of kOrderBatch delivered in publication order, and runs the callback on each valid
-  /// one. Returns early when the callback destroyed this reader (spin mode), touching
-  /// no member after that.
+  /// Takes samples until the cache is empty (or kMaxSamplesPerDrain takes) and runs
+  /// the callback on each valid one. Returns early when the callback destroyed this
+  /// reader (spin mode), touching no member after that.
   Drained take_and_deliver(dds::DataReader& reader) {
     Drained drained;
     bool destroyed = false;
     destroyed_flag_ = &destroyed;
-    std::size_t takes = 0;
-    while (takes < kMaxSamplesPerDrain) {
-      std::size_t count = 0;
-      bool empty = false;
-      while (count < kOrderBatch && takes < kMaxSamplesPerDrain) {
-        dds::SampleInfo info;
-        ReturnCode_t result;
-        bool last_ok = true;
-        std::vector<std::string> errors;
-        {
-          DeserializeScope scope;  // Fast DDS deserializes inside take, on this thread
-          result = reader.take_next_sample(&wire_, &info);
-          last_ok = scope.last_ok();
-          errors = std::move(scope.errors());
-        }
-        for (auto& error : errors) {
-          rejected_.fetch_add(1, std::memory_order_relaxed);
-          ++drained.handled;
-          bus_.report_problem({spec_.topic, spec_.type, std::move(error)});
-        }
-        if (result != ReturnCode_t::RETCODE_OK) {
-          empty = true;  // NO_DATA: the cache is empty
-          break;
-        }
-        ++takes;
-        if (!info.valid_data || !last_ok) continue;  // dispose/unregister, or malformed
-        if (batch_.size() == count) batch_.emplace_back();
-        Taken& taken = batch_[count++];
-        convert(wire_, taken.message);
-        taken.info = {info.source_timestamp.to_ns(), SystemClock::wall_now_ns()};
-        taken.instance = info.instance_handle;
+    for (std::size_t n = 0; n < kMaxSamplesPerDrain; ++n) {
+      dds::SampleInfo info;
+      ReturnCode_t result;
+      bool last_ok = true;
+      std::vector<std::string> errors;
+      {
+        DeserializeScope scope;  // Fast DDS deserializes inside take, on this thread
+        result = reader.take_next_sample(&wire_, &info);
+        last_ok = scope.last_ok();
+        errors = std::move(scope.errors());
       }
-      detail::publication_order(
-          count, [this](std::size_t i) { return batch_[i].instance; },
-          [this](std::size_t i) { return batch_[i].info.source_stamp_ns; }, order_);
-      for (const std::size_t i : order_) {
-        received_.fetch_add(1, std::memory_order_relaxed);
+      for (auto& error : errors) {
+        rejected_.fetch_add(1, std::memory_order_relaxed);
         ++drained.handled;
-        callback_(&batch_[i].message, batch_[i].info);
-        if (destroyed) return drained;  // the callback destroyed this subscription
+        bus_.report_problem({spec_.topic, spec_.type, std::move(error)});
       }
-      if (empty) {
+      if (result != ReturnCode_t::RETCODE_OK) {
         destroyed_flag_ = nullptr;
-        return drained;
+        return drained;  // NO_DATA: the cache is empty
       }
+      if (!info.valid_data || !last_ok) continue;  // dispose/unregister, or malformed
+      convert(wire_, plain_);
+      const SampleInfo sample_info{info.source_timestamp.to_ns(), SystemClock::wall_now_ns()};
+      received_.fetch_add(1, std::memory_order_relaxed);
+      ++drained.handled;
+      callback_(&plain_, sample_info);
+      if (destroyed) return drained;  // the callback destroyed this subscription
     }
     destroyed_flag_ = nullptr;
     drained.more = true;
     return drained;
   }
-
-  struct Taken {
-    T message;
-    SampleInfo info;
-    dds::InstanceHandle_t instance;
-  };
 
   std::shared_ptr<ParticipantContext> context_;
   dds::Subscriber* subscriber_;  // of the reader's partition; owned by context_
@@ -196,9 +167,8 @@ class FastDdsReader final : public detail::ErasedReader,
   detail::ErasedCallback callback_;
   Bus& bus_;  // alive while we deliver: inside spin_once(), or checked (receive thread)
   dds::DataReader* reader_ = nullptr;
-  WireOf<T> wire_;             // reused across takes: its buffers keep their capacity
-  std::vector<Taken> batch_;   // likewise, the converted samples of one batch
-  std::vector<std::size_t> order_;
+  WireOf<T> wire_;  // reused across takes: its buffers keep their capacity
+  T plain_;
   bool* destroyed_flag_ = nullptr;  // set while take_and_deliver() runs
   std::mutex receive_mutex_;        // one receive-thread delivery at a time
   std::atomic<std::uint64_t> received_{0};
