@@ -6,6 +6,8 @@
 #include <numbers>
 #include <set>
 
+#include "angle.hpp"
+
 namespace cooperrisk::planner {
 namespace {
 
@@ -33,7 +35,7 @@ std::vector<RouteCandidate> route_candidates(const map::LaneGraph& lanes, const 
     const map::Projection p = lane.centre.project({ego.x_m, ego.y_m});
     if (p.distance_m > match->projection.distance_m + kSplitToleranceM) continue;
     const double heading = lane.centre.heading_at(std::clamp(p.s_m, 0.0, lane.centre.length_m()));
-    if (std::abs(std::remainder(heading - ego.yaw_rad, 2.0 * std::numbers::pi)) > kHeadingToleranceRad &&
+    if (std::abs(detail::wrap_angle(heading - ego.yaw_rad)) > kHeadingToleranceRad &&
         lane.id != match->lane_id)
       continue;
     starts.emplace_back(lane.id, std::max(0.0, p.s_m));
