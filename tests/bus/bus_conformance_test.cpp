@@ -185,6 +185,20 @@ TEST_P(BusConformance, LateJoinerGetsHistoryFromTransientLocalWriter) {
   EXPECT_TRUE(got.back() == sample_agent_info(2, "rsu1"));
 }
 
+// A TRANSIENT_LOCAL writer keeps its history depth for late joiners, not only the last
+// sample: latched(5) after 8 samples of one key hands over the last 5, in order (Cyclone
+// keeps what its durability-service history says, KEEP_LAST 1 unless set).
+TEST_P(BusConformance, LateJoinerGetsTheTransientLocalWritersWholeDepth) {
+  const std::string topic = unique_topic("clock");
+  auto p = pub().advertise<msg::Clock>(topic, QoS::latched(5));
+  for (std::uint64_t tick = 1; tick <= 8; ++tick) ASSERT_TRUE(p.publish(msg::Clock{0, tick}));
+  std::vector<std::uint64_t> ticks;
+  auto s = sub().subscribe<msg::Clock>(topic, QoS::latched(10),
+                                       [&](const msg::Clock& m, const bus::SampleInfo&) { ticks.push_back(m.tick); });
+  ASSERT_TRUE(spin_until([&] { return ticks.size() >= 5; })) << ticks.size();
+  EXPECT_EQ(ticks, (std::vector<std::uint64_t>{4, 5, 6, 7, 8}));
+}
+
 // A subscription with a deadline reports the periods in which no sample came.
 TEST_P(BusConformance, DeadlineMissIsReported) {
   const std::string topic = unique_topic("clock");

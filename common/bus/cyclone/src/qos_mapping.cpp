@@ -46,6 +46,19 @@ QosPtr make_endpoint_qos(const QoS& qos, const DdsConfig& config) {
                              DDS_LENGTH_UNLIMITED);
   }
 
+  if (qos.durability == QoS::Durability::kTransientLocal) {
+    // What a late joiner gets: Cyclone keeps the durability service's history for it
+    // (KEEP_LAST 1 by default), not the writer's; both are the QoS's history here.
+    const bool all = qos.history == QoS::History::kKeepAll;
+    dds_qset_durability_service(
+        q.get(), 0, all ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
+        all ? DDS_LENGTH_UNLIMITED
+            : static_cast<std::int32_t>(
+                  std::clamp<std::uint32_t>(qos.depth, 1U, std::numeric_limits<std::int32_t>::max())),
+        DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+        all ? kKeepAllMaxSamplesPerInstance : DDS_LENGTH_UNLIMITED);
+  }
+
   dds_qset_deadline(q.get(), to_duration(qos.deadline_s));
   dds_qset_lifespan(q.get(), to_duration(qos.lifespan_s));
   dds_qset_liveliness(q.get(),
