@@ -16,6 +16,8 @@ cooperrisk_add_gtest(eval_render_test
 find_package(SQLite3 REQUIRED)  # the recorder test queries recordings with plain SQL
 cooperrisk_add_gtest(eval_recorder_test SOURCES recorder_test.cpp
                      LIBRARIES cooperrisk_recorder cooperrisk_bus SQLite::SQLite3 LABELS unit)
+cooperrisk_add_gtest(eval_recorder_dds_test SOURCES recorder_dds_test.cpp
+                     LIBRARIES cooperrisk_recorder cooperrisk_bus_factory LABELS bus)
 cooperrisk_add_gtest(eval_fused_prediction_scores_test SOURCES fused_prediction_scores_test.cpp
                      LIBRARIES cooperrisk_planning_run LABELS unit)
 cooperrisk_add_gtest(eval_experiment_test SOURCES experiment_test.cpp

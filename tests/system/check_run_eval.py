@@ -61,8 +61,12 @@ with tempfile.TemporaryDirectory() as tmp:
         same(row, json.loads(evaluated.stdout)["runs"][0], "eval(live.db)", {"wall_s"})
 
     # Round trip over DDS: replay on Fast DDS, record on Cyclone, evaluate the new file.
+    # The recorder subscribes transient-local: a volatile one loses what the replay writes
+    # before the recorder's side has discovered the replay's writers (a Cyclone reader
+    # starts at a Fast DDS writer's newest sample): 14 of 60 ticks once, in CI, under load.
     domain = "83"
     rec = subprocess.Popen([cli, "record", "--bus", "cyclone", "--loopback", "--domain", domain,
+                            "--transient-local",
                             "-o", tmp / "replayed.db", "--ticks", "60", "--idle", "1",
                             "--duration", "120", "--topic", "risk_blind/plan=Plan", "--json", "-q"],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

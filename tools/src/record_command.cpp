@@ -105,6 +105,9 @@ void add_record_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--topic", o->record.topics,
                   "also record TOPIC=Type (e.g. v2x/risk_map_b=RiskMap); repeatable");
+  cmd->add_flag("--transient-local", o->record.transient_local,
+                "subscribe transient-local: records a replay whole whatever the discovery "
+                "order (its history of 100 per key), but matches only transient-local writers");
   cmd->add_option("--scenario", o->record.scenario, "scenario name stored in run_metadata");
   cmd->add_option("--commit-interval-ms", o->record.commit_interval_ms,
                   "longest time a message stays uncommitted [ms]")

@@ -125,7 +125,7 @@ struct RecordSession::State {
       : bus(b),
         config(c),
         writer(std::move(w)),
-        recorder(b, *writer, std::move(topics), RecorderOptions{c.ticks, recorder_qos()}) {}
+        recorder(b, *writer, std::move(topics), RecorderOptions{c.ticks, recorder_qos(c.transient_local)}) {}
 
   void snapshot(RecordSummary& s, Steady::time_point start) const {
     s.messages = recorder.messages();

@@ -6,7 +6,10 @@
 namespace cooperrisk::eval {
 
 // Every partition: agents and planners publish in the partition of their id.
-bus::QoS recorder_qos() { return bus::QoS::reliable(1000).in_partition(bus::kAnyPartition); }
+bus::QoS recorder_qos(bool transient_local) {
+  const bus::QoS q = transient_local ? bus::QoS::latched(1000) : bus::QoS::reliable(1000);
+  return q.in_partition(bus::kAnyPartition);
+}
 
 struct Recorder::State {
   RecordingWriter* writer = nullptr;

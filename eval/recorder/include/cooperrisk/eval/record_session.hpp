@@ -47,6 +47,9 @@ struct RecordConfig {
   std::string report_as;
   /// Node name of the recorder's DDS participant.
   std::string node_name = "recorder";
+  /// Subscribe transient-local (recorder_qos): record a replay or latched topics whole,
+  /// whatever the discovery order; matches transient-local publishers only.
+  bool transient_local = false;
   /// Further run_metadata entries, "KEY=VALUE" (the value may hold '='): a run's labels
   /// for `cooperrisk eval` (perception, predictor, plan_variants, closed_loop, run_config;
   /// recorded_run.hpp), as `cooperrisk deploy` writes them.
@@ -64,6 +67,8 @@ struct RecordConfig {
     v("commit_interval_ms", commit_interval_ms, "longest time a message stays uncommitted [ms]");
     v("report_as", report_as, "report every tick as this lock-step node; empty = none");
     v("node_name", node_name, "DDS participant name of the recorder");
+    v("transient_local", transient_local,
+      "subscribe transient-local: a replay recorded whole; matches only such publishers");
     v("metadata", metadata, "extra run_metadata entries as KEY=VALUE (a run's labels)");
   }
 };

@@ -24,7 +24,12 @@ namespace cooperrisk::eval {
 
 /// QoS of the recorder's subscriptions: reliable and volatile, so it matches every
 /// reliable publisher (volatile or transient-local), keeping 1000 samples per key.
-[[nodiscard]] bus::QoS recorder_qos();
+/// `transient_local`: transient-local instead. It then matches only transient-local
+/// publishers (a replay, latched topics) and receives what they hold from before the
+/// match, where a volatile subscription gets only what is written after both sides
+/// have discovered each other (DDS; a Cyclone subscription matching another vendor's
+/// writer starts at that writer's newest sample, so the first ones can be lost).
+[[nodiscard]] bus::QoS recorder_qos(bool transient_local = false);
 
 /// Counts of one recorded or replayed topic.
 struct TopicCount {
