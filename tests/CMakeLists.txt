@@ -16,6 +16,21 @@ function(cooperrisk_add_gtest name)
                        PROPERTIES LABELS "${arg_LABELS}")
 endfunction()
 
+# Wall-time system tests (the world on the system clock) in a build slower than the
+# pipeline at 10 Hz: the world runs COOPERRISK_TEST_SLOWDOWN times slower and the test's
+# wall-time limits, ctest's TIMEOUT included, are that much longer (tests/system/
+# slowdown.py). 1 = as fast as the default build; the asan preset sets it.
+set(COOPERRISK_TEST_SLOWDOWN 1 CACHE STRING
+    "wall-time system tests: how many times slower this build runs (a whole number >= 1)")
+if(NOT COOPERRISK_TEST_SLOWDOWN MATCHES "^[1-9][0-9]*$")
+  message(FATAL_ERROR "COOPERRISK_TEST_SLOWDOWN=${COOPERRISK_TEST_SLOWDOWN}: expected a whole number >= 1")
+endif()
+function(cooperrisk_wall_time_test name timeout_s)
+  math(EXPR scaled "${timeout_s} * ${COOPERRISK_TEST_SLOWDOWN}")
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${scaled}
+                       ENVIRONMENT "COOPERRISK_TEST_SLOWDOWN=${COOPERRISK_TEST_SLOWDOWN}")
+endfunction()
+
 add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(geometry)
@@ -154,7 +169,8 @@ cooperrisk_add_deployed_run(system_deployed_run_secured_fastdds fastdds 177 secu
 add_test(NAME system_soak_60s
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_soak.py
          $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy 178 60 8)
-set_tests_properties(system_soak_60s PROPERTIES LABELS system TIMEOUT 400 RUN_SERIAL ON)
+set_tests_properties(system_soak_60s PROPERTIES LABELS system RUN_SERIAL ON)
+cooperrisk_wall_time_test(system_soak_60s 400)
 
 # The multi-host rig: the default experiment across network namespaces (skipped, exit 77,
 # where namespaces cannot be created).
@@ -167,8 +183,9 @@ set_tests_properties(deploy_netns_rig PROPERTIES LABELS system TIMEOUT 900 SKIP_
 add_test(NAME deploy_netns_link_fault
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_netns_link_fault.py
          $<TARGET_FILE:cooperrisk> ${PROJECT_SOURCE_DIR}/deploy 175)
-set_tests_properties(deploy_netns_link_fault PROPERTIES LABELS system TIMEOUT 600 SKIP_RETURN_CODE 77
+set_tests_properties(deploy_netns_link_fault PROPERTIES LABELS system SKIP_RETURN_CODE 77
                      RUN_SERIAL ON)
+cooperrisk_wall_time_test(deploy_netns_link_fault 600)
 
 # cooperrisk launch: the deployment file model (unit), and the launcher with the shipped
 # deployments: a 10 s run, a roadside agent killed (never / on-failure), the risk service
@@ -179,7 +196,8 @@ foreach(mode default kill_rsu kill_risk not_ready)
   add_test(NAME system_launch_${mode}
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/system/check_launch.py
            $<TARGET_FILE:cooperrisk> $<TARGET_FILE:cooperrisk-planner> ${PROJECT_SOURCE_DIR}/deploy ${mode})
-  set_tests_properties(system_launch_${mode} PROPERTIES LABELS system TIMEOUT 240 RUN_SERIAL ON)
+  set_tests_properties(system_launch_${mode} PROPERTIES LABELS system RUN_SERIAL ON)
+  cooperrisk_wall_time_test(system_launch_${mode} 240)
 endforeach()
 
 if(COOPERRISK_BUILD_BENCHMARKS)

@@ -7,7 +7,8 @@ has been silent for agent_timeout_s (1 s) and runs on with the other 3; when the
 returns it takes rsu1 back (its gate counts a resume). No process fails: the launcher ends
 the run and exits 0. Every wait is a condition with a deadline, read from the live
 recording (fusion's `shared.agents_active` counter on v2x/status). Skipped (exit 77) with
-the reason where network namespaces cannot be created."""
+the reason where network namespaces cannot be created. Under COOPERRISK_TEST_SLOWDOWN
+(tests/system/slowdown.py) the world runs slower and the waits are longer by the factor."""
 import contextlib
 import pathlib
 import sqlite3
@@ -15,6 +16,9 @@ import subprocess
 import sys
 import tempfile
 import time
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "system"))
+from slowdown import REAL_TIME_FACTOR, announce, wall  # noqa: E402
 
 cli, deploy, domain = sys.argv[1], pathlib.Path(sys.argv[2]).resolve(), sys.argv[3]
 rig = deploy / "netns" / "rig.sh"
@@ -44,7 +48,7 @@ def wait_for(what, condition, deadline_s):
         if condition():
             return True
         time.sleep(0.1)  # polling interval of a condition with a deadline
-    problems.append(f"not within {deadline_s} s: {what}")
+    problems.append(f"not within {deadline_s:g} s: {what}")
     return False
 
 
@@ -53,13 +57,14 @@ def active_now(db):
     return rows[-1][1] if rows else None
 
 
+announce()
 with tempfile.TemporaryDirectory() as tmp:
     tmp = pathlib.Path(tmp)
     config = tmp / "fault.yaml"
     config.write_text("name: link_fault\nduration_s: 30\nperception: v2x\npredictor: map\n")
     out = tmp / "rig"
     d = subprocess.run([cli, "deploy", config, "--output", out, "--vendors", "cyclone", "--netns",
-                        "--wall-time", "--domain", domain], capture_output=True, text=True, timeout=120)
+                        "--wall-time", "--real-time-factor", str(REAL_TIME_FACTOR), "--domain", domain], capture_output=True, text=True, timeout=120)
     if d.returncode != 0:
         sys.exit(f"deploy: exit {d.returncode}: {d.stderr}")
     plan = [line.split() for line in (out / "netns.tsv").read_text().splitlines()
@@ -72,21 +77,21 @@ with tempfile.TemporaryDirectory() as tmp:
     log = open(tmp / "launch.log", "w")
     launcher = subprocess.Popen([cli, "launch", out / "deployment.yaml"], stdout=log, stderr=subprocess.STDOUT)
     try:
-        if wait_for("fusion takes all 4 agents", lambda: active_now(db) == 4, 120):
+        if wait_for("fusion takes all 4 agents", lambda: active_now(db) == 4, wall(120)):
             subprocess.run(["ip", "link", "set", veth, "down"], check=True)
             cut = time.monotonic()
-            if wait_for("fusion leaves rsu1 out after the cut", lambda: active_now(db) == 3, 15):
+            if wait_for("fusion leaves rsu1 out after the cut", lambda: active_now(db) == 3, wall(15)):
                 dropped_after = time.monotonic() - cut
                 subprocess.run(["ip", "link", "set", veth, "up"], check=True)
                 restored = time.monotonic()
-                if wait_for("fusion takes rsu1 back", lambda: active_now(db) == 4, 20):
+                if wait_for("fusion takes rsu1 back", lambda: active_now(db) == 4, wall(20)):
                     back_after = time.monotonic() - restored
                     print(f"rsu1 cut: left out after {dropped_after:.2f} s, taken back "
                           f"{back_after:.2f} s after the link returned")
                     if dropped_after < 0.9:
                         problems.append(f"rsu1 left out {dropped_after:.2f} s after the cut, "
                                         "before its agent_timeout_s of 1 s")
-        code = launcher.wait(timeout=180)
+        code = launcher.wait(timeout=wall(180))
         if code != 0:
             problems.append(f"launcher exit {code} (a process failed)")
         resumes = fusion_counter(db, "shared.rsu1.resumes")

@@ -21,7 +21,9 @@ not_ready  a planner alone (no world: no Status) is stopped after ready_timeout_
            naming it; a mistyped key in the file exits 2 before anything starts.
 
 Every wait is on a condition with a deadline; the pids come from the launcher's
-"started NAME (pid N)" lines."""
+"started NAME (pid N)" lines. Under COOPERRISK_TEST_SLOWDOWN (tests/system/slowdown.py)
+the world runs that many times slower, and the durations, waits and the risk service's
+restart delay are that many times longer."""
 import contextlib
 import json
 import os
@@ -36,6 +38,9 @@ import threading
 import time
 
 import yaml
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from slowdown import REAL_TIME_FACTOR, announce, wall  # noqa: E402
 
 cooperrisk, planner_exe, deploy, mode = sys.argv[1], sys.argv[2], pathlib.Path(sys.argv[3]).resolve(), sys.argv[4]
 deployments = deploy / "deployments"
@@ -97,13 +102,18 @@ def deployment_file(tmp, shipped, duration_s, changes):
     """The shipped deployment, paths made absolute, on loopback with a private domain, the
     recorder writing to tmp; `changes` maps a process name to keys to set."""
     d = yaml.safe_load((deployments / shipped).read_text())
-    d.update(loopback=True, domain=DOMAIN, duration_s=duration_s, stop_grace_s=10)
+    d.update(loopback=True, domain=DOMAIN, duration_s=wall(duration_s), stop_grace_s=10)
     d["dds"] = str((deployments / d["dds"]).resolve())
+    world = yaml.safe_load((deployments / "default" / "world.yaml").read_text())
+    world["scenario"] = str((deployments / "default" / world["scenario"]).resolve())
+    world["real_time_factor"] = REAL_TIME_FACTOR
+    (tmp / "world.yaml").write_text(yaml.safe_dump(world))
     rec = yaml.safe_load((deployments / "default" / "recorder_host.yaml").read_text())
     rec["output"] = str(tmp / "run.db")
     (tmp / "recorder.yaml").write_text(yaml.safe_dump(rec))
     for p in d["processes"]:
-        p["config"] = str(tmp / "recorder.yaml") if p["role"] == "recorder" else str((deployments / p["config"]).resolve())
+        p["config"] = str(tmp / f"{p['role']}.yaml") if p["role"] in ("recorder", "world") \
+            else str((deployments / p["config"]).resolve())
         p.update(changes.get(p["name"], {}))
     out = tmp / "deployment.yaml"
     out.write_text(yaml.safe_dump(d))
@@ -165,6 +175,7 @@ def report(s):
     print(f"plans seen by the launcher: {s['plans']}")
 
 
+announce()
 with tempfile.TemporaryDirectory() as tmp:
     tmp = pathlib.Path(tmp)
     summary = tmp / "summary.json"
@@ -172,7 +183,7 @@ with tempfile.TemporaryDirectory() as tmp:
     if mode == "default":
         deployment, names = deployment_file(tmp, "default.yaml", 10, {})
         launch = Launch(deployment, summary)
-        code = launch.wait(90)
+        code = launch.wait(wall(90))
         if code != 0:
             problems.append(f"launcher exit {code}, expected 0:\n{launch.launcher_log()}")
         if launch.wait_line(rf"all {len(names)} processes ready", 0) is None:
@@ -201,23 +212,23 @@ with tempfile.TemporaryDirectory() as tmp:
             "rsu1": {"restart": "never"}, "rsu2": {"restart": "on-failure", "max_restarts": 2,
                                                    "restart_delay_s": 0.2}})
         launch = Launch(deployment, summary)
-        at = launch.wait_line(rf"all {len(names)} processes ready", 75)
+        at = launch.wait_line(rf"all {len(names)} processes ready", wall(75))
         if at is None:
             problems.append(f"not all ready:\n{launch.launcher_log()}")
         else:
             kill_ns = time.time_ns()
             os.kill(launch.pids["rsu1"], signal.SIGKILL)
-            if launch.wait_line(r"rsu1 \(pid \d+\) killed by SIGKILL: not restarted \(restart: never\)", 10, at) is None:
+            if launch.wait_line(r"rsu1 \(pid \d+\) killed by SIGKILL: not restarted \(restart: never\)", wall(10), at) is None:
                 problems.append(f"rsu1's SIGKILL not reported:\n{launch.launcher_log()}")
             old = launch.pids["rsu2"]
             os.kill(old, signal.SIGKILL)
-            if launch.wait_line(r"rsu2 \(pid \d+\) killed by SIGKILL: restarting", 10, at) is None:
+            if launch.wait_line(r"rsu2 \(pid \d+\) killed by SIGKILL: restarting", wall(10), at) is None:
                 problems.append(f"rsu2's restart not reported:\n{launch.launcher_log()}")
-            if launch.wait_line(r"rsu2 ready again", 40, at) is None:
+            if launch.wait_line(r"rsu2 ready again", wall(40), at) is None:
                 problems.append(f"rsu2 not ready again after its restart:\n{launch.launcher_log()}")
             elif launch.pids["rsu2"] == old:
                 problems.append("rsu2 ready again but no new pid reported")
-        code = launch.wait(60)
+        code = launch.wait(wall(60))
         if code != 1:
             problems.append(f"launcher exit {code}, expected 1 (rsu1 killed, not restarted):\n{launch.launcher_log()}")
         s = check_summary(summary, names, 1, {"rsu1": (137, 0), "rsu2": (0, 1)})
@@ -234,7 +245,7 @@ with tempfile.TemporaryDirectory() as tmp:
 
     elif mode == "kill_risk":
         deployment, names = deployment_file(tmp, "default.yaml", 20, {
-            "risk": {"restart": "on-failure", "max_restarts": 1, "restart_delay_s": 3.0}})
+            "risk": {"restart": "on-failure", "max_restarts": 1, "restart_delay_s": wall(3.0)}})
         max_age = {}
         for ego in ("cav1", "cav2"):
             cfg = yaml.safe_load(subprocess.run(
@@ -242,16 +253,16 @@ with tempfile.TemporaryDirectory() as tmp:
                 check=True, capture_output=True, text=True).stdout)
             max_age[ego] = float(cfg["max_input_age_s"])
         launch = Launch(deployment, summary)
-        at = launch.wait_line(rf"all {len(names)} processes ready", 75)
+        at = launch.wait_line(rf"all {len(names)} processes ready", wall(75))
         if at is None:
             problems.append(f"not all ready:\n{launch.launcher_log()}")
-        elif not wait_ok_plans(tmp / "run.db", 10, 40):
+        elif not wait_ok_plans(tmp / "run.db", 10, wall(40)):
             problems.append("the planners published no 10 ok plans each before the kill")
         else:
             os.kill(launch.pids["risk"], signal.SIGKILL)
-            if launch.wait_line(r"risk ready again", 40, at) is None:
+            if launch.wait_line(r"risk ready again", wall(40), at) is None:
                 problems.append(f"risk not ready again after its restart:\n{launch.launcher_log()}")
-        code = launch.wait(90)
+        code = launch.wait(wall(90))
         if code != 0:
             problems.append(f"launcher exit {code}, expected 0 (risk restarted, then stopped cleanly):\n"
                             f"{launch.launcher_log()}")
@@ -307,7 +318,7 @@ with tempfile.TemporaryDirectory() as tmp:
         good.write_text(yaml.safe_dump({"loopback": True, "domain": DOMAIN, "ready_timeout_s": 3,
                                         "processes": [planner]}))
         launch = Launch(good, summary)
-        code = launch.wait(60)
+        code = launch.wait(wall(60))
         if code != 1 or launch.wait_line(r"not ready within ready_timeout_s = 3 s: lonely$", 0) is None:
             problems.append(f"not-ready run: exit {code}, expected 1 naming 'lonely':\n{launch.launcher_log()}")
         s = json.loads(summary.read_text())

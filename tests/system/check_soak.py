@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Soak test: the shipped default deployment (deploy/deployments/default.yaml: world at
 10 Hz in wall time, 4 agents, fusion, risk, 2 planners, recorder; Cyclone on loopback)
-for SECONDS, plus PEERS extra participants that follow the clock (`cooperrisk watch
+for SECONDS of wall time (under COOPERRISK_TEST_SLOWDOWN, tests/system/slowdown.py, the
+world runs slower: SECONDS x real_time_factor of sim time), plus PEERS extra participants that follow the clock (`cooperrisk watch
 --participants K` processes, up to 22 participants each), so the domain holds 10 + 1
 (launcher) + PEERS participants. Usage:
 
@@ -13,7 +14,7 @@ The suite runs 60 s (ctest system_soak_60s); the on-demand run is 600 s with 88 
   * no loss on the reliable streams: the recorder's v2x/clock and v2x/ground_truth
     have no gap after their first sample; every peer received every clock tick
     from its first one on, in order (its --json summary; it stops after 10 x SECONDS
-    - 300 ticks); each planner's recorded plans, and
+    - 300 ticks, times real_time_factor); each planner's recorded plans, and
     fusion's recorded views, are at least its own final published count minus
     what it published before the recorder matched it (at most 5, at start-up);
   * resident memory (VmRSS, sampled every second) of every process flat after warm-up
@@ -38,6 +39,9 @@ import threading
 import time
 
 import yaml
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from slowdown import REAL_TIME_FACTOR, SLOWDOWN, announce, wall  # noqa: E402
 
 args = [a for a in sys.argv[1:] if not a.startswith("--report")]
 report_file = None
@@ -95,16 +99,20 @@ def p99(values):
     return s[max(0, int(round(0.99 * len(s))) - 1)]
 
 
+# The latency's stability is checked unless a sanitized build runs at full speed.
+latency_checked = not sanitized or SLOWDOWN > 1.0
+announce()
 with tempfile.TemporaryDirectory() as tmp:
     tmp = pathlib.Path(tmp)
     # The scenario, long enough for the run; every role config pointed at it.
     scenario = yaml.safe_load((deploy / "scenarios" / "crossroad_signal.yaml").read_text())
-    scenario["duration_s"] = seconds + 30
+    sim_seconds = seconds * REAL_TIME_FACTOR
+    scenario["duration_s"] = sim_seconds + 30
     (tmp / "scenario.yaml").write_text(yaml.safe_dump(scenario))
     d = yaml.safe_load((deployments / "default.yaml").read_text())
     # Discovery of 100 participants on 2 cores takes a while: a generous ready timeout.
     d.update(loopback=True, domain=domain, duration_s=seconds + 20, stop_grace_s=10,
-             ready_timeout_s=180)
+             ready_timeout_s=wall(180))
     d["dds"] = str((deployments / d["dds"]).resolve())
     for p in d["processes"]:
         role_config = yaml.safe_load((deployments / p["config"]).read_text())
@@ -113,7 +121,8 @@ with tempfile.TemporaryDirectory() as tmp:
         if p["role"] == "recorder":
             role_config["output"] = str(tmp / "soak.db")
         if p["role"] == "world":
-            role_config["duration_s"] = seconds
+            role_config["duration_s"] = sim_seconds
+            role_config["real_time_factor"] = REAL_TIME_FACTOR
         (tmp / f"{p['name']}.yaml").write_text(yaml.safe_dump(role_config))
         p["config"] = str(tmp / f"{p['name']}.yaml")
         p["restart"] = "never"
@@ -121,14 +130,15 @@ with tempfile.TemporaryDirectory() as tmp:
     names = [p["name"] for p in d["processes"]]
 
     # The peers first. Under the load of 100 participants starting on 2 cores a peer may
-    # join the clock up to 30 s late: it stops after 10 x SECONDS - 300 ticks.
-    peer_ticks_required = max(10, int(seconds * 10) - 300)
+    # join the clock up to 30 s late: it stops after (10 x SECONDS - 300) x
+    # real_time_factor ticks.
+    peer_ticks_required = max(10, int((seconds * 10 - 300) * REAL_TIME_FACTOR))
     env = process_env()
     per_process = 22
     sizes = [min(per_process, peers - i) for i in range(0, peers, per_process)]
     peer_procs = [subprocess.Popen([cooperrisk, "watch", "--bus", "cyclone", "--loopback", "--domain",
                                     str(domain), "--json", "--ticks", str(peer_ticks_required),
-                                    "--timeout", str(seconds + 240), "--participants", str(n)],
+                                    "--timeout", str(seconds + wall(240)), "--participants", str(n)],
                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
                   for n in sizes]
     launch = subprocess.Popen([cooperrisk, "launch", str(tmp / "deployment.yaml"), "--summary-json",
@@ -156,7 +166,7 @@ with tempfile.TemporaryDirectory() as tmp:
     peer_results = []
     for proc in peer_procs:
         try:
-            out, err = proc.communicate(timeout=60)
+            out, err = proc.communicate(timeout=wall(60))
         except subprocess.TimeoutExpired:
             proc.send_signal(signal.SIGINT)
             out, err = proc.communicate(timeout=30)
@@ -241,10 +251,11 @@ with tempfile.TemporaryDirectory() as tmp:
                               "n": len(rows)}
             if not middle or not end:
                 problems.append(f"{topic}: no end-to-end latencies ({len(rows)} plans)")
-            elif p99(end) > 2 * p99(middle) + 5 and not sanitized:
+            elif p99(end) > 2 * p99(middle) + 5 and latency_checked:
                 # Under the sanitizers the processes need 2-3x the CPU, more than two
                 # cores have at 10 Hz with 100 participants: the queues grow, so the
-                # latency's stability says nothing there (reported, not checked).
+                # latency's stability says nothing there unless the world runs slower
+                # (COOPERRISK_TEST_SLOWDOWN; else reported, not checked).
                 problems.append(f"{topic}: end-to-end p99 rose from {p99(middle):.1f} to {p99(end):.1f} ms")
 
     peer_ticks = [r["followers_min_ticks"] for r in peer_results]
@@ -256,7 +267,7 @@ with tempfile.TemporaryDirectory() as tmp:
               "peer_processes": len(sizes),
               "peers": peers, "peer_ticks_min": min(peer_ticks, default=None), "counts": counts,
               "memory": memory, "latency": latency,
-              "latency_checked": not sanitized,
+              "latency_checked": latency_checked, "slowdown": SLOWDOWN,
               "end_to_end": summary.get("end_to_end"), "problems": problems}
     text = json.dumps(result, indent=1)
     if report_file:

@@ -42,6 +42,7 @@ struct DeployOptions {
   bool netns = false;
   std::string security;  // PKI directory of deploy/security/make_pki.sh; empty = off
   bool wall_time = false;
+  double real_time_factor = 1.0;  // with wall_time: sim seconds per wall second
   bool force = false;
 };
 
@@ -188,7 +189,9 @@ int run_deploy(const DeployOptions& o) {
         eval::planning_node_configs(setup.settings, eval::scenario_cavs(pipeline.scenario));
     const auto ticks = std::max<std::uint64_t>(
         1, static_cast<std::uint64_t>(std::lround(config.duration_s * perception.world.rate_hz)));
-    const double timeout_s = o.timeout_s > 0.0 ? o.timeout_s : 120.0 + 5.0 * config.duration_s;
+    const double wall_duration_s =
+        o.wall_time ? config.duration_s / o.real_time_factor : config.duration_s;
+    const double timeout_s = o.timeout_s > 0.0 ? o.timeout_s : 120.0 + 5.0 * wall_duration_s;
     fs::create_directories(dir);
 
     // The scenario every process loads: the run config's file as it is, or a copy with
@@ -279,10 +282,10 @@ int run_deploy(const DeployOptions& o) {
     world.world.lock_step_timeout_s = timeout_s;
     world.world.lock_step_settle_s = kLockStepSettleS;
     if (o.wall_time) {
-      // At 10 Hz on the system clock; the launcher stops every process a little after
-      // the world's last tick.
-      world.real_time_factor = 1.0;
-      deployment.duration_s = config.duration_s + kWallTimeGraceS;
+      // At 10 Hz on the system clock (times real_time_factor); the launcher stops every
+      // process a little after the world's last tick.
+      world.real_time_factor = o.real_time_factor;
+      deployment.duration_s = wall_duration_s + kWallTimeGraceS;
     }
     write_config(dir / "world.yaml", world, "the world, in lock-step with every node");
     add("world", Role::kWorld, false);
@@ -404,9 +407,14 @@ void add_deploy_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--security", o->security,
                   "DDS Security with the PKI in this directory (deploy/security/make_pki.sh; "
                   "deploy names the identities it lacks)");
-  cmd->add_flag("--wall-time", o->wall_time,
+  auto* wall_time = cmd->add_flag("--wall-time", o->wall_time,
                 "10 Hz on the system clock, no lock-step (the nodes use what has arrived); "
                 "the launcher stops all duration_s + 10 s after every process is ready");
+  cmd->add_option("--real-time-factor", o->real_time_factor,
+                  "with --wall-time: sim seconds per wall second (default 1; below 1 for "
+                  "machines or builds slower than the pipeline at 10 Hz, e.g. sanitizers)")
+      ->check(CLI::Range(0.001, 1000.0))
+      ->needs(wall_time);
   cmd->add_flag("--force", o->force, "replace an existing deployment in DIR");
   cmd->callback([o, &exit_code] { exit_code = run_deploy(*o); });
 }
