@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 
 #include "cooperrisk/core/config.hpp"
 #include "cooperrisk/prediction/registry.hpp"
@@ -16,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TrainSmokeTest : public ::testing::TestWithParam<std::string> {
+class SmokeData : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const std::string dir = COOPERRISK_MODEL_SUITE_DIR;
@@ -31,21 +33,28 @@ class TrainSmokeTest : public ::testing::TestWithParam<std::string> {
   static Dataset* val_;
 };
 
-Dataset* TrainSmokeTest::train_ = nullptr;
-Dataset* TrainSmokeTest::val_ = nullptr;
+Dataset* SmokeData::train_ = nullptr;
+Dataset* SmokeData::val_ = nullptr;
+
+class TrainSmokeTest : public SmokeData, public ::testing::WithParamInterface<std::string> {};
+
+TrainOptions smoke_options(const std::string& model) {
+  TrainOptions o;
+  o.model = model;
+  o.out = (fs::temp_directory_path() / ("cooperrisk_smoke_" + model + ".safetensors")).string();
+  o.epochs = model == "lstm" ? 6 : 4;
+  o.lr = 3e-3;
+  o.batch = model == "lstm" ? 32 : 4;
+  o.hidden = 32;
+  o.decay_every_epochs = 100;
+  o.progress = false;
+  return o;
+}
 
 TEST_P(TrainSmokeTest, LowersTheLossAndRoundTripsTheWeights) {
   ASSERT_GT(train_->scenes(), 5);
   ASSERT_GT(val_->objects(), 0);
-  TrainOptions o;
-  o.model = GetParam();
-  o.out = (fs::temp_directory_path() / ("cooperrisk_smoke_" + o.model + ".safetensors")).string();
-  o.epochs = o.model == "lstm" ? 6 : 4;
-  o.lr = 3e-3;
-  o.batch = o.model == "lstm" ? 32 : 4;
-  o.hidden = 32;
-  o.decay_every_epochs = 100;
-  o.progress = false;
+  const TrainOptions o = smoke_options(GetParam());
   const TrainReport r = train_model(o, *train_, *val_);
   ASSERT_EQ(r.epochs.size(), static_cast<std::size_t>(o.epochs));
   EXPECT_LT(r.epochs.back().train_loss, r.epochs.front().train_loss);
@@ -80,6 +89,33 @@ TEST_P(TrainSmokeTest, LowersTheLossAndRoundTripsTheWeights) {
     EXPECT_NEAR(sum, 1.0, 1e-5);
   }
   fs::remove(o.out);
+}
+
+// The joint model with a per-object term beside the scene-level loss trains too; the
+// weight is refused where it means nothing (another model) or is not a weight.
+TEST_F(SmokeData, TheJointLossTakesAPerObjectTermForTheJointModelOnly) {
+  TrainOptions o = smoke_options("cooperrisk");
+  o.object_loss_weight = 1.0;
+  const TrainReport r = train_model(o, *train_, *val_);
+  ASSERT_EQ(r.epochs.size(), static_cast<std::size_t>(o.epochs));
+  EXPECT_LT(r.epochs.back().train_loss, r.epochs.front().train_loss);
+  EXPECT_TRUE(std::isfinite(r.epochs.back().val_min_ade_m));
+  fs::remove(o.out);
+
+  for (const double bad : {-0.5, std::nan(""), HUGE_VAL}) {
+    o.object_loss_weight = bad;
+    EXPECT_THROW((void)train_model(o, *train_, *val_), std::invalid_argument) << bad;
+  }
+  for (const char* other : {"lstm", "cooperrisk_marginal"}) {
+    TrainOptions m = smoke_options(other);
+    m.object_loss_weight = 1.0;
+    try {
+      (void)train_model(m, *train_, *val_);
+      ADD_FAILURE() << other << ": accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("cooperrisk model only"), std::string::npos) << e.what();
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, TrainSmokeTest,

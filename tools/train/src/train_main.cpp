@@ -1,6 +1,8 @@
 // cooperrisk-train: trains a learned predictor on simulator samples and exports its
 // weights (docs/models.md). Built only when libtorch is found; the predictors run the
 // weights in Eigen, so no other binary links libtorch.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -32,11 +34,14 @@ Dataset data_of(const std::string& suite, const std::string& cache, double durat
   }
   const auto start = std::chrono::steady_clock::now();
   const auto worlds = cooperrisk::train::suite_worlds(suite);
+  // The per-world count only on a terminal: in a log it would be one line of \r-joined
+  // counts.
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
   d = cooperrisk::train::build_dataset(worlds, duration, [&](std::size_t done, std::size_t n) {
-    std::fprintf(stderr, "\r%s data: world %zu/%zu", what, done, n);
+    if (tty) std::fprintf(stderr, "\r%s data: world %zu/%zu", what, done, n);
   });
-  std::fprintf(stderr, "\r%s data: %zu worlds, %lld scenes, %lld objects (%.0f s)\n", what,
-               d.worlds.size(), static_cast<long long>(d.scenes()),
+  std::fprintf(stderr, "%s%s data: %zu worlds, %lld scenes, %lld objects (%.0f s)\n",
+               tty ? "\r" : "", what, d.worlds.size(), static_cast<long long>(d.scenes()),
                static_cast<long long>(d.objects()),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   if (!cache.empty()) cooperrisk::train::save_dataset(d, cache);
@@ -75,6 +80,9 @@ int main(int argc, char** argv) {
   app.add_option("--heads", o.heads, "attention heads");
   app.add_option("--modes", o.modes, "modes M");
   app.add_option("--threads", o.threads, "intra-op threads");
+  app.add_option("--object-loss-weight", o.object_loss_weight,
+                 "cooperrisk: weight of a per-object positive-mode NLL beside the scene-level "
+                 "one (default 0: the paper's joint loss)");
   app.add_option("--report", report_path, "write the training report (JSON) here");
   bool quiet = false;
   app.add_flag("--no-progress", quiet, "no progress bar");
@@ -98,6 +106,7 @@ int main(int argc, char** argv) {
     j["model"] = o.model;
     j["out"] = o.out;
     j["seed"] = o.seed;
+    if (o.model == "cooperrisk") j["object_loss_weight"] = o.object_loss_weight;
     j["parameters"] = report.parameters;
     j["train_objects"] = train.objects();
     j["val_objects"] = val.objects();

@@ -27,6 +27,9 @@ struct TrainOptions {
   int hidden = 64;
   int heads = 4;
   int modes = 6;
+  /// cooperrisk: weight of a per-object positive-mode NLL beside the scene-level one
+  /// (0 = the paper's joint loss).
+  double object_loss_weight = 0.0;
   int threads = 1;
   bool progress = true;  ///< the progress bar on stderr (when it is a terminal)
 };

@@ -3,6 +3,8 @@
 //  * joint: the positive mode j* = the hypothesis with the lowest total ADE over the
 //    scene's objects; Gaussian NLL of every object's mode j* + cross-entropy of the
 //    scene scores against j*;
+//    with object_loss_weight > 0, + that weight x the NLL of each object's own best mode
+//    j*_i (the scores stay scene-level);
 //  * marginal: j*_i per object (lowest ADE), NLL + cross-entropy per object;
 //  * both: + the dense future regression's mean displacement [m] / kOutputScale.
 #include <random>
@@ -54,6 +56,7 @@ class TransformerTask final : public Task {
  public:
   TransformerTask(const TrainOptions& o, const Dataset& train, const Dataset& val, bool joint)
       : joint_(joint),
+        object_loss_weight_(o.object_loss_weight),
         train_(object_tensors(train)),
         val_(object_tensors(val)),
         train_begin_(train.scene_begin),
@@ -82,6 +85,10 @@ class TransformerTask final : public Task {
       nll_pos =
           nll.gather(2, best.view({-1, 1, 1}).expand({nll.size(0), nll.size(1), 1})).squeeze(-1);
       ce = torch::nn::functional::cross_entropy(out.logits, best);
+      if (object_loss_weight_ > 0.0) {
+        const auto own = nll.gather(2, err.argmin(2, true)).squeeze(-1);  // B N
+        nll_pos = nll_pos + object_loss_weight_ * own;
+      }
     } else {
       const auto best = err.argmin(2, true);  // B N 1
       nll_pos = nll.gather(2, best).squeeze(-1);
@@ -156,6 +163,7 @@ class TransformerTask final : public Task {
   }
 
   bool joint_;
+  double object_loss_weight_;
   ObjectTensors train_, val_;
   std::vector<std::int64_t> train_begin_, val_begin_;
   TransformerModel model_;
