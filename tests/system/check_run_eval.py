@@ -5,11 +5,13 @@ metrics; `cooperrisk eval` of that recording gives the same metrics;
 the recording replayed over DDS (Fast DDS -> Cyclone) into `cooperrisk record` and
 evaluated again still gives the same metrics (the round trip record -> replay -> eval).
 Bad input: an unknown config key, a file that is not a recording, a missing file, each
-exit 2 with a message naming it. No fixed sleeps: the recorder stops after the last
-tick's quiet time; replay waits until its topics are matched."""
+exit 2 with a message naming it. No fixed sleeps: replay waits until its topics are
+matched and, at the end, until every message is acknowledged; then the recorder is
+stopped."""
 import json
 import math
 import pathlib
+import signal
 import subprocess
 import sys
 import tempfile
@@ -64,15 +66,21 @@ with tempfile.TemporaryDirectory() as tmp:
     # The recorder subscribes transient-local: a volatile one loses what the replay writes
     # before the recorder's side has discovered the replay's writers (a Cyclone reader
     # starts at a Fast DDS writer's newest sample): 14 of 60 ticks once, in CI, under load.
+    # It then receives the replay's history when it matches, however late; the replay
+    # waits until every matched subscriber has acknowledged every message, and only then
+    # is the recorder stopped (SIGINT; it records what has arrived and closes the file).
     domain = "83"
     rec = subprocess.Popen([cli, "record", "--bus", "cyclone", "--loopback", "--domain", domain,
-                            "--transient-local",
-                            "-o", tmp / "replayed.db", "--ticks", "60", "--idle", "1",
-                            "--duration", "120", "--topic", "risk_blind/plan=Plan", "--json", "-q"],
+                            "--transient-local", "-o", tmp / "replayed.db", "--duration", "240",
+                            "--topic", "risk_blind/plan=Plan", "--json", "-q"],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     rep = run(["replay", tmp / "live.db", "--bus", "fastdds", "--loopback", "--domain", domain,
-               "--speed", "2", "--wait-match", "30", "--json", "-q"])
-    rec_out, rec_err = rec.communicate(timeout=180)
+               "--speed", "2", "--wait-match", "60", "--wait-ack", "60", "--json", "-q"])
+    acknowledged = rep.returncode == 0 and json.loads(rep.stdout.strip().splitlines()[-1])["acknowledged"]
+    if not acknowledged:
+        problems.append(f"replay: not every message acknowledged: {rep.stdout} {rep.stderr}")
+    rec.send_signal(signal.SIGINT)
+    rec_out, rec_err = rec.communicate(timeout=60)
     if rep.returncode != 0 or rec.returncode != 0:
         problems.append(f"replay exit {rep.returncode}: {rep.stderr}; record exit {rec.returncode}: {rec_err}")
     else:

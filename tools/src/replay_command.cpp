@@ -34,6 +34,7 @@ struct ReplayOptions {
   bool loopback = false;
   double speed = 1.0;
   double wait_match_s = 3.0;
+  double wait_ack_s = 3.0;
   bool json = false;
   bool quiet = false;
 };
@@ -88,7 +89,13 @@ int run_replay(const ReplayOptions& o) {
                             });
   if (!o.quiet && tty && done > 0) std::cerr << "\n";
   // Let reliable subscribers take the tail before the participant goes away.
-  const bool acknowledged = (*replayer)->wait_for_acknowledgments(3s);
+  const bool acknowledged = (*replayer)->wait_for_acknowledgments(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(
+          std::chrono::duration<double>(o.wait_ack_s)));
+  if (!acknowledged && !o.quiet) {
+    std::cerr << "cooperrisk replay: not every subscriber acknowledged every message within "
+              << o.wait_ack_s << " s (--wait-ack)\n";
+  }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (!n) {
@@ -143,6 +150,11 @@ void add_replay_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--wait-match", o->wait_match_s,
                   "wait up to this long for a subscriber on every topic before starting [s]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--wait-ack", o->wait_ack_s,
+                  "at the end, wait up to this long for every matched reliable subscriber to "
+                  "acknowledge every message [s] (JSON: \"acknowledged\")")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "one JSON summary on stdout instead of the table");

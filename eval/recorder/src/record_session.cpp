@@ -197,6 +197,14 @@ RecordSummary RecordSession::run(const std::function<bool()>& keep_running,
       progress(summary);
     }
   }
+  // What has arrived is recorded too: a stop request after a replayer's acknowledgments
+  // (every sample is in the readers' caches) must lose nothing.
+  // (Bounded, for a stream that never pauses.)
+  if (summary.stopped_by != "write error") {
+    const auto drain_end = Steady::now() + 2s;
+    while (s.bus.spin_once(std::chrono::nanoseconds(0)) > 0 && Steady::now() < drain_end) {
+    }
+  }
   if (s.report) (void)s.report.wait_for_acknowledgments(2s);  // the last report reaches the world
   summary.closed = s.writer->close();
   s.snapshot(summary, start);
