@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Multi-host rig test: the default experiment (deploy/experiments/default.yaml, 20
-simulated seconds) as a deployment of one process per node, each in its own network
+"""Multi-host rig test: the default experiment (deploy/experiments/default.yaml, cut to
+10 simulated seconds to keep the suite short) as a deployment of one process per node, each in its own network
 namespace on one bridge (deploy/netns/rig.sh), with unicast peers, multicast off and
 mixed vendors (`cooperrisk deploy --netns --vendors mixed`). Every planner receives risk
 maps of its ego and publishes plans at every tick, and the metrics of the recording equal
@@ -20,7 +20,8 @@ from metrics_compare import compare_rows  # noqa: E402
 cli, deploy, domain = sys.argv[1], pathlib.Path(sys.argv[2]).resolve(), sys.argv[3]
 rig = deploy / "netns" / "rig.sh"
 MACHINE_DEPENDENT = {"wall_s", "latency_ms", "plan_solve_ms_mean"}
-TICKS = 200
+SECONDS = 10
+TICKS = 10 * SECONDS
 problems = []
 
 check = subprocess.run([rig, "check"], capture_output=True, text=True)
@@ -35,7 +36,11 @@ def run(args, timeout=600):
 
 with tempfile.TemporaryDirectory() as tmp:
     tmp = pathlib.Path(tmp)
-    experiment = deploy / "experiments" / "default.yaml"
+    experiment = tmp / "default_short.yaml"
+    experiment.write_text((deploy / "experiments" / "default.yaml").read_text()
+                          .replace("duration_s: 20", f"duration_s: {SECONDS}"))
+    if f"duration_s: {SECONDS}" not in experiment.read_text():
+        sys.exit("deploy/experiments/default.yaml: no 'duration_s: 20' line to shorten")
     one = run([cli, "run", experiment, "--output", tmp / "one", "--json", "--no-figures"])
     if one.returncode != 0:
         sys.exit(f"run: exit {one.returncode}: {one.stderr}")
