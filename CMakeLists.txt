@@ -11,6 +11,18 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# GNU gold links the project's executables 2.2x faster than ld.bfd (a 127 MB test binary
+# with debug info: 2.6 s against 5.7 s; docs/decisions/0001-layout-and-build.md). It
+# comes with binutils, like ld.bfd.
+option(COOPERRISK_GOLD_LINKER "Link with GNU gold where the compiler is GCC" ON)
+if(COOPERRISK_GOLD_LINKER AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=gold" COOPERRISK_HAVE_GOLD)
+  if(COOPERRISK_HAVE_GOLD)
+    add_link_options(-fuse-ld=gold)
+  endif()
+endif()
+
 option(COOPERRISK_BUILD_TESTS "Build the test suite" ON)
 option(COOPERRISK_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(COOPERRISK_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
