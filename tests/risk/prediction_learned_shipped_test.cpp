@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "cooperrisk/core/config.hpp"
+#include "cooperrisk/prediction/learned_lstm.hpp"
 #include "cooperrisk/prediction/registry.hpp"
 
 namespace cooperrisk::prediction {
@@ -37,18 +38,26 @@ std::vector<msg::TrackedObject> scene() {
           cruising(5, msg::ObjectClass::kCar, -40.0, 20.0, 1.2, 0.0)};
 }
 
-PredictionResult predict(const std::string& name, const std::vector<msg::TrackedObject>& objects) {
-  const auto p = make_predictor(name, config::parse_string("", "<defaults>"));
+// A shipped weights file: the registered predictor with its default weights, or with
+// another shipped file (`settings`).
+struct Shipped {
+  const char* label;
+  const char* predictor;
+  std::string settings;
+};
+
+PredictionResult predict(const Shipped& s, const std::vector<msg::TrackedObject>& objects) {
+  const auto p = make_predictor(s.predictor, config::parse_string(s.settings, "<settings>"));
   return p->predict({"cav1", 100'000'000'000, {}, objects, nullptr});
 }
 
-class ShippedLearned : public ::testing::TestWithParam<std::string> {};
+class ShippedLearned : public ::testing::TestWithParam<Shipped> {};
 
 TEST_P(ShippedLearned, KeepsThePredictionSetContract) {
   const auto objects = scene();
   const PredictionResult r = predict(GetParam(), objects);
   ASSERT_TRUE(r.error.empty()) << r.error;
-  EXPECT_EQ(r.set.predictor, GetParam());
+  EXPECT_EQ(r.set.predictor, GetParam().predictor);
   ASSERT_EQ(r.set.objects.size(), objects.size());
   for (const auto& o : r.set.objects) {
     ASSERT_FALSE(o.modes.empty());
@@ -111,13 +120,19 @@ TEST_P(ShippedLearned, MultiModalModelsKeepDistinctModes) {
     }
   }
   if (r.set.objects[0].modes.size() > 1) {
-    EXPECT_GT(widest, 1.0) << GetParam();
+    EXPECT_GT(widest, 1.0) << GetParam().label;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Registered, ShippedLearned,
-                         ::testing::Values("lstm", "cooperrisk", "cooperrisk_marginal"),
-                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+INSTANTIATE_TEST_SUITE_P(
+    Registered, ShippedLearned,
+    ::testing::Values(Shipped{"lstm", "lstm", ""}, Shipped{"cooperrisk", "cooperrisk", ""},
+                      Shipped{"cooperrisk_marginal", "cooperrisk_marginal", ""},
+                      // The joint model trained with the per-object term (docs/models.md).
+                      Shipped{"cooperrisk_object_loss", "cooperrisk",
+                              std::string("weights_file: ") + kModelDir +
+                                  "/cooperrisk_object_loss.safetensors"}),
+    [](const ::testing::TestParamInfo<Shipped>& p) { return std::string(p.param.label); });
 
 }  // namespace
 }  // namespace cooperrisk::prediction
