@@ -1,7 +1,7 @@
 // A replay recorded across vendors: what a replayer published before a recorder's
 // subscriptions matched it reaches a transient-local recorder whole, in order, and a
-// volatile one not at all (DDS durability; the system test's record -> replay -> eval
-// round trip records its replay transient-local for this reason).
+// volatile Cyclone one not at all (DDS durability; the system test's record -> replay ->
+// eval round trip records its replay transient-local for this reason).
 
 #include <gtest/gtest.h>
 
@@ -91,11 +91,16 @@ TEST_P(ReplayDurability, ATransientLocalRecorderGetsWhatWasPublishedBeforeItMatc
   ASSERT_TRUE(spin_until({replay_bus.get(), record_bus.get()},
                          [&] { return kept.messages() >= source.size(); }, 30s))
       << kept.messages() << " of " << source.size();
-  // Both subscriptions matched the replay's writers: the volatile one got nothing old.
+  // Both subscriptions matched the replay's writers. A volatile Cyclone subscription got
+  // nothing old (it starts at the writer's newest sample). A volatile Fast DDS one is
+  // not checked: matching a Cyclone transient-local writer it sometimes receives the
+  // whole history (3 of 20 runs here; docs/decisions/0003).
   ASSERT_TRUE(spin_until({replay_bus.get(), record_bus.get()},
                          [&] { return (*replayer)->matched().first == 2; }, 30s));
   EXPECT_TRUE(kept.error().empty()) << kept.error();
-  EXPECT_EQ(lost.messages(), 0U);
+  if (GetParam().record == bus::BusKind::kCyclone) {
+    EXPECT_EQ(lost.messages(), 0U);
+  }
   EXPECT_EQ(kept.ticks(), 12U);
 
   ASSERT_TRUE(kept_writer->close());
