@@ -104,8 +104,10 @@ def deployment_file(tmp, shipped, duration_s, changes):
     d = yaml.safe_load((deployments / shipped).read_text())
     d.update(loopback=True, domain=DOMAIN, duration_s=wall(duration_s), stop_grace_s=10)
     d["dds"] = str((deployments / d["dds"]).resolve())
-    world = yaml.safe_load((deployments / "default" / "world.yaml").read_text())
-    world["scenario"] = str((deployments / "default" / world["scenario"]).resolve())
+    # The world's own config, at this build's real-time factor.
+    world_config = deployments / next(p["config"] for p in d["processes"] if p["role"] == "world")
+    world = yaml.safe_load(world_config.read_text())
+    world["scenario"] = str((world_config.parent / world["scenario"]).resolve())
     world["real_time_factor"] = REAL_TIME_FACTOR
     (tmp / "world.yaml").write_text(yaml.safe_dump(world))
     rec = yaml.safe_load((deployments / "default" / "recorder_host.yaml").read_text())

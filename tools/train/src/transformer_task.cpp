@@ -78,6 +78,7 @@ class TransformerTask final : public Task {
     const auto err = (g.mu - target).norm(2, -1).mean(-1).detach();  // B N M
     const auto w = p.valid.to(torch::kFloat32);                      // B N
     const auto count = w.sum().clamp_min(1.0);
+    const auto own_best = err.argmin(2, true);  // B N 1: each object's best mode j*_i
     torch::Tensor nll_pos;
     torch::Tensor ce;
     if (joint_) {
@@ -86,13 +87,11 @@ class TransformerTask final : public Task {
           nll.gather(2, best.view({-1, 1, 1}).expand({nll.size(0), nll.size(1), 1})).squeeze(-1);
       ce = torch::nn::functional::cross_entropy(out.logits, best);
       if (object_loss_weight_ > 0.0) {
-        const auto own = nll.gather(2, err.argmin(2, true)).squeeze(-1);  // B N
-        nll_pos = nll_pos + object_loss_weight_ * own;
+        nll_pos = nll_pos + object_loss_weight_ * nll.gather(2, own_best).squeeze(-1);
       }
     } else {
-      const auto best = err.argmin(2, true);  // B N 1
-      nll_pos = nll.gather(2, best).squeeze(-1);
-      const auto logp = torch::log_softmax(out.logits, -1).gather(2, best).squeeze(-1);
+      nll_pos = nll.gather(2, own_best).squeeze(-1);
+      const auto logp = torch::log_softmax(out.logits, -1).gather(2, own_best).squeeze(-1);
       ce = -(logp * w).sum() / count;
     }
     const auto dense_err = (out.dense * kOutputScale - p.future).norm(2, -1).mean(-1);

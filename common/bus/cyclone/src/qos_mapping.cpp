@@ -34,13 +34,14 @@ QosPtr make_endpoint_qos(const QoS& qos, const DdsConfig& config) {
                                    ? DDS_DURABILITY_TRANSIENT_LOCAL
                                    : DDS_DURABILITY_VOLATILE);
 
-  if (qos.history == QoS::History::kKeepAll) {
+  const bool keep_all = qos.history == QoS::History::kKeepAll;
+  const auto depth = static_cast<std::int32_t>(
+      std::clamp<std::uint32_t>(qos.depth, 1U, std::numeric_limits<std::int32_t>::max()));
+  if (keep_all) {
     dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
     dds_qset_resource_limits(q.get(), DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
                              kKeepAllMaxSamplesPerInstance);
   } else {
-    const auto depth = static_cast<std::int32_t>(
-        std::clamp<std::uint32_t>(qos.depth, 1U, std::numeric_limits<std::int32_t>::max()));
     dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
     dds_qset_resource_limits(q.get(), DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
                              DDS_LENGTH_UNLIMITED);
@@ -49,14 +50,10 @@ QosPtr make_endpoint_qos(const QoS& qos, const DdsConfig& config) {
   if (qos.durability == QoS::Durability::kTransientLocal) {
     // What a late joiner gets: Cyclone keeps the durability service's history for it
     // (KEEP_LAST 1 by default), not the writer's; both are the QoS's history here.
-    const bool all = qos.history == QoS::History::kKeepAll;
-    dds_qset_durability_service(
-        q.get(), 0, all ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
-        all ? DDS_LENGTH_UNLIMITED
-            : static_cast<std::int32_t>(
-                  std::clamp<std::uint32_t>(qos.depth, 1U, std::numeric_limits<std::int32_t>::max())),
-        DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
-        all ? kKeepAllMaxSamplesPerInstance : DDS_LENGTH_UNLIMITED);
+    dds_qset_durability_service(q.get(), 0, keep_all ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
+                                keep_all ? DDS_LENGTH_UNLIMITED : depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED,
+                                keep_all ? kKeepAllMaxSamplesPerInstance : DDS_LENGTH_UNLIMITED);
   }
 
   dds_qset_deadline(q.get(), to_duration(qos.deadline_s));
