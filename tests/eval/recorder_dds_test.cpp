@@ -54,15 +54,18 @@ class ReplayDurability : public ::testing::TestWithParam<Param> {
 };
 
 TEST_P(ReplayDurability, ATransientLocalRecorderGetsWhatWasPublishedBeforeItMatched) {
-  // A recording of 12 ticks: clock and ground truth.
+  // A recording of 12 ticks: clock and ground truth, on topics of this test only (the
+  // domain number may be shared with other tests' processes).
+  const std::string clock_topic = unique_topic("clock");
+  const std::string truth_topic = unique_topic("ground_truth");
   std::vector<eval::AnyMessage> source;
   {
     auto w = writer("source.db");
     ASSERT_TRUE(w);
     for (int tick = 1; tick <= 12; ++tick) {
       const msg::Clock c{tick * 100'000'000LL, static_cast<std::uint64_t>(tick)};
-      ASSERT_TRUE(w->write("v2x/clock", c, tick * 100'000'000LL, 0));
-      ASSERT_TRUE(w->write("v2x/ground_truth", sample_ground_truth(tick), tick * 100'000'000LL + 1, 0));
+      ASSERT_TRUE(w->write(clock_topic, c, tick * 100'000'000LL, 0));
+      ASSERT_TRUE(w->write(truth_topic, sample_ground_truth(tick), tick * 100'000'000LL + 1, 0));
       source.emplace_back(c);
       source.emplace_back(sample_ground_truth(tick));
     }
@@ -85,7 +88,7 @@ TEST_P(ReplayDurability, ATransientLocalRecorderGetsWhatWasPublishedBeforeItMatc
   auto lost_writer = writer("volatile.db");
   ASSERT_TRUE(kept_writer && lost_writer);
   const std::vector<eval::RecordedTopic> topics = {
-      {"v2x/clock", msg::MessageType::kClock}, {"v2x/ground_truth", msg::MessageType::kGroundTruth}};
+      {clock_topic, msg::MessageType::kClock}, {truth_topic, msg::MessageType::kGroundTruth}};
   eval::Recorder kept(*record_bus, *kept_writer, topics, {.qos = eval::recorder_qos(true)});
   eval::Recorder lost(*record_bus, *lost_writer, topics, {.qos = eval::recorder_qos(false)});
   ASSERT_TRUE(spin_until({replay_bus.get(), record_bus.get()},
@@ -110,10 +113,10 @@ TEST_P(ReplayDurability, ATransientLocalRecorderGetsWhatWasPublishedBeforeItMatc
   ASSERT_TRUE(messages.ok()) << messages.error();
   ASSERT_EQ(messages->size(), source.size());
   // Per topic in publication order (the two topics' samples may interleave differently).
-  for (const char* topic : {"v2x/clock", "v2x/ground_truth"}) {
+  for (const std::string& topic : {clock_topic, truth_topic}) {
     std::vector<eval::AnyMessage> want, have;
     for (std::size_t i = 0; i < source.size(); ++i) {
-      if ((i % 2 == 0) == (std::string(topic) == "v2x/clock")) want.push_back(source[i]);
+      if ((i % 2 == 0) == (topic == clock_topic)) want.push_back(source[i]);
     }
     for (const auto& m : *messages) {
       if (m.topic == topic) have.push_back(m.message);
