@@ -54,7 +54,9 @@ if(TARGET cooperrisk_train)
                        LIBRARIES cooperrisk_train)
   cooperrisk_add_gtest(prediction_train_smoke_test PREFIXED LABELS train
                        SOURCES ${CMAKE_CURRENT_LIST_DIR}/prediction_train_smoke_test.cpp
-                       LIBRARIES cooperrisk_train cooperrisk_prediction_registry cooperrisk_core)
+                               ${CMAKE_CURRENT_LIST_DIR}/prediction_train_overlap_test.cpp
+                       LIBRARIES cooperrisk_train cooperrisk_prediction_registry cooperrisk_core
+                                 cooperrisk_geometry)
   target_compile_definitions(prediction_train_smoke_test PRIVATE
     COOPERRISK_MODEL_SUITE_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
 endif()

@@ -91,29 +91,34 @@ TEST_P(TrainSmokeTest, LowersTheLossAndRoundTripsTheWeights) {
   fs::remove(o.out);
 }
 
-// The joint model with a per-object term beside the scene-level loss trains too; the
-// weight is refused where it means nothing (another model) or is not a weight.
-TEST_F(SmokeData, TheJointLossTakesAPerObjectTermForTheJointModelOnly) {
-  TrainOptions o = smoke_options("cooperrisk");
-  o.object_loss_weight = 1.0;
-  const TrainReport r = train_model(o, *train_, *val_);
-  ASSERT_EQ(r.epochs.size(), static_cast<std::size_t>(o.epochs));
-  EXPECT_LT(r.epochs.back().train_loss, r.epochs.front().train_loss);
-  EXPECT_TRUE(std::isfinite(r.epochs.back().val_min_ade_m));
-  fs::remove(o.out);
+// The joint model trains with either extra term of its loss (a per-object NLL, the
+// footprint overlap within its joint modes); each weight is refused where it means
+// nothing (another model) or is not a weight.
+TEST_F(SmokeData, TheJointLossTakesItsExtraTermsForTheJointModelOnly) {
+  for (double TrainOptions::*weight :
+       {&TrainOptions::object_loss_weight, &TrainOptions::overlap_loss_weight}) {
+    TrainOptions o = smoke_options("cooperrisk");
+    o.*weight = 1.0;
+    const TrainReport r = train_model(o, *train_, *val_);
+    ASSERT_EQ(r.epochs.size(), static_cast<std::size_t>(o.epochs));
+    EXPECT_LT(r.epochs.back().train_loss, r.epochs.front().train_loss);
+    EXPECT_TRUE(std::isfinite(r.epochs.back().val_min_ade_m));
+    fs::remove(o.out);
 
-  for (const double bad : {-0.5, std::nan(""), HUGE_VAL}) {
-    o.object_loss_weight = bad;
-    EXPECT_THROW((void)train_model(o, *train_, *val_), std::invalid_argument) << bad;
-  }
-  for (const char* other : {"lstm", "cooperrisk_marginal"}) {
-    TrainOptions m = smoke_options(other);
-    m.object_loss_weight = 1.0;
-    try {
-      (void)train_model(m, *train_, *val_);
-      ADD_FAILURE() << other << ": accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("cooperrisk model only"), std::string::npos) << e.what();
+    for (const double bad : {-0.5, std::nan(""), HUGE_VAL}) {
+      o.*weight = bad;
+      EXPECT_THROW((void)train_model(o, *train_, *val_), std::invalid_argument) << bad;
+    }
+    for (const char* other : {"lstm", "cooperrisk_marginal"}) {
+      TrainOptions m = smoke_options(other);
+      m.*weight = 1.0;
+      try {
+        (void)train_model(m, *train_, *val_);
+        ADD_FAILURE() << other << ": accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("cooperrisk model only"), std::string::npos)
+            << e.what();
+      }
     }
   }
 }

@@ -7,7 +7,7 @@ if(NOT Torch_FOUND)
   return()
 endif()
 
-add_library(cooperrisk_train STATIC src/lstm_task.cpp src/torch_models.cpp src/trainer.cpp
+add_library(cooperrisk_train STATIC src/footprint_overlap.cpp src/lstm_task.cpp src/torch_models.cpp src/trainer.cpp
                                     src/training_data.cpp src/transformer_task.cpp)
 target_include_directories(cooperrisk_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cooperrisk_train

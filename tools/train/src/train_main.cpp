@@ -83,6 +83,9 @@ int main(int argc, char** argv) {
   app.add_option("--object-loss-weight", o.object_loss_weight,
                  "cooperrisk: weight of a per-object positive-mode NLL beside the scene-level "
                  "one (default 0: the paper's joint loss)");
+  app.add_option("--overlap-loss-weight", o.overlap_loss_weight,
+                 "cooperrisk: weight of the overlap of the objects' predicted footprints within "
+                 "each joint mode [1/m^2] (default 0: the paper's joint loss)");
   app.add_option("--report", report_path, "write the training report (JSON) here");
   bool quiet = false;
   app.add_flag("--no-progress", quiet, "no progress bar");
@@ -106,7 +109,10 @@ int main(int argc, char** argv) {
     j["model"] = o.model;
     j["out"] = o.out;
     j["seed"] = o.seed;
-    if (o.model == "cooperrisk") j["object_loss_weight"] = o.object_loss_weight;
+    if (o.model == "cooperrisk") {
+      j["object_loss_weight"] = o.object_loss_weight;
+      j["overlap_loss_weight"] = o.overlap_loss_weight;
+    }
     j["parameters"] = report.parameters;
     j["train_objects"] = train.objects();
     j["val_objects"] = val.objects();

@@ -9,6 +9,8 @@
 #include <numeric>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "cooperrisk/prediction/safetensors.hpp"
 #include "task.hpp"
@@ -67,11 +69,14 @@ TrainReport train_model(const TrainOptions& o, const Dataset& train, const Datas
   if (o.epochs < 1 || o.batch < 1 || o.hidden < 1 || !(o.lr > 0.0) || o.decay_every_epochs < 1) {
     throw std::invalid_argument("epochs, batch, hidden, lr and decay_every_epochs must be > 0");
   }
-  if (!(o.object_loss_weight >= 0.0) || !std::isfinite(o.object_loss_weight)) {
-    throw std::invalid_argument("object_loss_weight must be a finite number >= 0");
-  }
-  if (o.object_loss_weight > 0.0 && o.model != "cooperrisk") {
-    throw std::invalid_argument("object_loss_weight applies to the cooperrisk model only");
+  for (const auto& [name, weight] : {std::pair{"object_loss_weight", o.object_loss_weight},
+                                      std::pair{"overlap_loss_weight", o.overlap_loss_weight}}) {
+    if (!(weight >= 0.0) || !std::isfinite(weight)) {
+      throw std::invalid_argument(std::string(name) + " must be a finite number >= 0");
+    }
+    if (weight > 0.0 && o.model != "cooperrisk") {
+      throw std::invalid_argument(std::string(name) + " applies to the cooperrisk model only");
+    }
   }
   if (train.objects() == 0 || val.objects() == 0) {
     throw std::invalid_argument("the training and the validation data need objects");

@@ -30,6 +30,9 @@ struct TrainOptions {
   /// cooperrisk: weight of a per-object positive-mode NLL beside the scene-level one
   /// (0 = the paper's joint loss).
   double object_loss_weight = 0.0;
+  /// cooperrisk: weight of the footprint overlap of the objects' means within each joint
+  /// mode [1/m^2] (footprint_overlap.hpp; 0 = the paper's joint loss).
+  double overlap_loss_weight = 0.0;
   int threads = 1;
   bool progress = true;  ///< the progress bar on stderr (when it is a terminal)
 };

@@ -5,11 +5,14 @@
 //    scene scores against j*;
 //    with object_loss_weight > 0, + that weight x the NLL of each object's own best mode
 //    j*_i (the scores stay scene-level);
+//    with overlap_loss_weight > 0, + that weight x the footprint overlap of the objects'
+//    means within each joint mode (footprint_overlap.hpp), per object;
 //  * marginal: j*_i per object (lowest ADE), NLL + cross-entropy per object;
 //  * both: + the dense future regression's mean displacement [m] / kOutputScale.
 #include <random>
 
 #include "cooperrisk/prediction/learned_features.hpp"
+#include "footprint_overlap.hpp"
 #include "task.hpp"
 #include "torch_models.hpp"
 
@@ -52,11 +55,36 @@ struct Padded {
   torch::Tensor history, scene, future, valid;  // B x N x ...
 };
 
+// footprint_overlap of the predicted means `mu` (B N M T 2, agent frames) of a padded
+// batch: means and headings rotated into the ego frame, sizes from the current history
+// step.
+torch::Tensor mean_footprint_overlap(const Padded& p, const torch::Tensor& mu) {
+  const auto b = mu.size(0);
+  const auto n = mu.size(1);
+  const auto at = [&](int k) { return p.scene.select(-1, k).view({b, n, 1, 1}); };
+  const auto x0 = at(0) * kScenePositionScale;
+  const auto y0 = at(1) * kScenePositionScale;
+  const auto c = at(2);
+  const auto s = at(3);
+  const auto rotate = [&](const torch::Tensor& v) {
+    const auto vx = v.select(-1, 0);
+    const auto vy = v.select(-1, 1);
+    return torch::stack({c * vx - s * vy, s * vx + c * vy}, -1);
+  };
+  const auto offset = rotate(mu);
+  const auto centre = offset + torch::stack({x0, y0}, -1);
+  const auto heading = rotate(motion_heading(mu, kMinTravelForHeadingM));
+  const auto now = p.history.select(2, kHistorySteps - 1);  // B N 13
+  return footprint_overlap(centre, heading, now.select(-1, 8) * kSizeScale,
+                           now.select(-1, 9) * kSizeScale, p.valid);
+}
+
 class TransformerTask final : public Task {
  public:
   TransformerTask(const TrainOptions& o, const Dataset& train, const Dataset& val, bool joint)
       : joint_(joint),
         object_loss_weight_(o.object_loss_weight),
+        overlap_loss_weight_(o.overlap_loss_weight),
         train_(object_tensors(train)),
         val_(object_tensors(val)),
         train_begin_(train.scene_begin),
@@ -95,7 +123,11 @@ class TransformerTask final : public Task {
       ce = -(logp * w).sum() / count;
     }
     const auto dense_err = (out.dense * kOutputScale - p.future).norm(2, -1).mean(-1);
-    return (nll_pos * w).sum() / count + ce + (dense_err * w).sum() / count / kOutputScale;
+    auto total = (nll_pos * w).sum() / count + ce + (dense_err * w).sum() / count / kOutputScale;
+    if (overlap_loss_weight_ > 0.0) {
+      total = total + overlap_loss_weight_ * mean_footprint_overlap(p, g.mu).sum() / count;
+    }
+    return total;
   }
 
   std::pair<double, double> validate() override {
@@ -163,6 +195,7 @@ class TransformerTask final : public Task {
 
   bool joint_;
   double object_loss_weight_;
+  double overlap_loss_weight_;
   ObjectTensors train_, val_;
   std::vector<std::int64_t> train_begin_, val_begin_;
   TransformerModel model_;

@@ -102,7 +102,7 @@ msg::PredictedMode to_ego_mode(const std::array<GaussianStep, kFutureSteps>& ste
     const double sigma_x = std::sqrt(xx);
     const double sigma_y = std::sqrt(yy);
     const double travel = std::hypot(x - prev_x, y - prev_y);
-    if (travel > 0.25) heading = std::atan2(y - prev_y, x - prev_x);
+    if (travel > kMinTravelForHeadingM) heading = std::atan2(y - prev_y, x - prev_x);
     mode.steps.push_back({detail::step_time_s(k), x, y, sigma_x, sigma_y,
                           std::clamp(xy / (sigma_x * sigma_y), -0.999, 0.999),
                           detail::wrap_angle(heading), travel / kStepPeriodS});

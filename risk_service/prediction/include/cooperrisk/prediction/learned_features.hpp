@@ -46,6 +46,9 @@ inline constexpr float kLogSigmaMin = -1.609F;
 inline constexpr float kLogSigmaMax = 5.0F;
 inline constexpr float kRhoMax = 0.5F;
 inline constexpr double kMinSpeedForHeadingMps = 0.5;
+/// A predicted step's heading is the direction of travel from the previous mean where
+/// the travel exceeds this, else the previous heading [m].
+inline constexpr double kMinTravelForHeadingM = 0.25;
 
 /// An object's agent frame in its ego frame.
 struct AgentFrame {
@@ -80,7 +83,7 @@ struct GaussianStep {
 
 /// A mode in the ego frame: means rotated back, the covariance rotated (sigma_x,
 /// sigma_y, rho of the ego axes), heading = direction of travel between consecutive
-/// means (held below 0.25 m of travel), speed = travel / step period.
+/// means (held below kMinTravelForHeadingM of travel), speed = travel / step period.
 [[nodiscard]] msg::PredictedMode to_ego_mode(const std::array<GaussianStep, kFutureSteps>& steps,
                                              const AgentFrame& frame, double weight);
 
