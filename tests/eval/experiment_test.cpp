@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include "cooperrisk/core/config.hpp"
@@ -203,6 +204,30 @@ TEST(RunConfig, LoadsRelativeScenarioAndRejectsBadValuesNamingTheKey) {
   EXPECT_THROW((void)load_run_config(d / "loop.yaml"), std::invalid_argument);
   write(d / "long.yaml", "duration_s: 0\n");
   EXPECT_THROW((void)load_run_config(d / "long.yaml"), std::invalid_argument);
+}
+
+// Every shipped experiment file loads: run configs as run configs, sweep files (those
+// with table1 / figure4) as sweeps whose runs expand.
+TEST(RunConfig, EveryShippedExperimentLoads) {
+  int runs = 0;
+  int sweeps = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(COOPERRISK_DEPLOY_DIR) / "experiments")) {
+    if (entry.path().extension() != ".yaml") continue;
+    std::ifstream in(entry.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    SCOPED_TRACE(entry.path().string());
+    if (text.find("\ntable1:") != std::string::npos || text.find("\nfigure4:") != std::string::npos) {
+      RunConfig base;
+      const SweepConfig sweep = load_sweep_config(entry.path(), base);
+      EXPECT_FALSE(expand_sweep(sweep, base).empty());
+      ++sweeps;
+    } else {
+      EXPECT_NO_THROW((void)load_run_config(entry.path()));
+      ++runs;
+    }
+  }
+  EXPECT_GE(runs, 4);
+  EXPECT_GE(sweeps, 3);
 }
 
 TEST(RunConfig, PlanningSettingsCarryEveryChoice) {
