@@ -266,6 +266,26 @@ TEST_P(BusConformance, MatchedStatusIsReported) {
   EXPECT_TRUE(spin_until([&] { return p.status().matched == 0; })) << "unmatch not seen";
 }
 
+// A process that has made and dropped many participants (a test process, a node that
+// re-creates its bus) still makes discoverable ones: with unicast discovery peers probe
+// only the lowest participant ids (Fast DDS 2.9.1 never reused an id by itself).
+TEST_P(BusConformance, ParticipantsMadeAfterManyOthersInTheProcessAreStillDiscovered) {
+  if (GetParam().publisher == BusKind::kInProcess) GTEST_SKIP() << "no discovery";
+  const auto config = loopback_dds_config();
+  for (int i = 0; i < 40; ++i) {
+    (void)bus::make_bus(i % 2 == 0 ? GetParam().publisher : GetParam().subscriber, config,
+                        "conformance_churn", clock_);
+  }
+  auto late_pub = bus::make_bus(GetParam().publisher, config, "conformance_late_pub", clock_);
+  auto late_sub = bus::make_bus(GetParam().subscriber, config, "conformance_late_sub", clock_);
+  const std::string topic = unique_topic("late");
+  auto p = late_pub->advertise<msg::GroundTruth>(topic, QoS::reliable());
+  auto s = late_sub->subscribe<msg::GroundTruth>(topic, QoS::reliable(), [](const auto&, const auto&) {});
+  EXPECT_TRUE(test::spin_until({late_sub.get()},
+                               [&] { return p.status().matched == 1 && s.status().matched == 1; }))
+      << "matched: publisher " << p.status().matched << ", subscription " << s.status().matched;
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Buses, BusConformance,
     ::testing::Values(BusPair{"inproc", BusKind::kInProcess, BusKind::kInProcess},

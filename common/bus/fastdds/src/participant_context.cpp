@@ -15,9 +15,21 @@ ParticipantContext::ParticipantContext(const DdsConfig& config, const std::strin
   auto* factory = dds::DomainParticipantFactory::get_instance();
   // From the factory default, not PARTICIPANT_QOS_DEFAULT: a modified copy of the
   // constant would drop an XML profile (REFERENCE.md §8).
-  const dds::DomainParticipantQos qos =
+  dds::DomainParticipantQos qos =
       make_participant_qos(config, node_name, factory->get_default_participant_qos());
-  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(config.domain_id), qos);
+  const auto domain = static_cast<dds::DomainId_t>(config.domain_id);
+  if (qos.wire_protocol().participant_id < 0) {
+    // Not fixed by an XML profile: the smallest free id (participant_setup.hpp).
+    id_lease_.emplace();
+    qos.wire_protocol().participant_id = id_lease_->id();
+    participant_ = factory->create_participant(domain, qos);
+    if (participant_ == nullptr) {
+      // A participant made outside the bus may hold that id: let Fast DDS number it.
+      id_lease_.reset();
+      qos.wire_protocol().participant_id = -1;
+    }
+  }
+  if (participant_ == nullptr) participant_ = factory->create_participant(domain, qos);
   if (participant_ == nullptr) {
     throw std::runtime_error("Fast DDS bus: cannot create a participant on domain " +
                              std::to_string(config.domain_id) + " for '" + qos.name().to_string() +

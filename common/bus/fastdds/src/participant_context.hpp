@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <shared_mutex>
 #include <string>
@@ -18,6 +19,7 @@
 #include "cooperrisk/bus/bus.hpp"
 #include "cooperrisk/bus/dds_config.hpp"
 #include "cooperrisk/bus/detail/ready_set.hpp"
+#include "participant_setup.hpp"
 
 namespace cooperrisk::bus::fastdds {
 
@@ -58,6 +60,8 @@ class ParticipantContext {
 
  private:
   DdsConfig config_;
+  // Released after the destructor has deleted the participant.
+  std::optional<ParticipantIdLease> id_lease_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   detail::ReadySet ready_set_;
   std::shared_mutex delivery_mutex_;

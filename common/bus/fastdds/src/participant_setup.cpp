@@ -11,6 +11,8 @@
 
 #include <array>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 
 namespace cooperrisk::bus::fastdds {
@@ -90,6 +92,33 @@ std::string peer_ipv4(const std::string& host) {
   }
   std::unique_ptr<addrinfo, decltype(&freeaddrinfo)> guard(result, &freeaddrinfo);
   return to_text(reinterpret_cast<const sockaddr_in*>(result->ai_addr)->sin_addr);
+}
+
+namespace {
+
+std::mutex& lease_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::set<std::int32_t>& leased_ids() {
+  static std::set<std::int32_t> ids;
+  return ids;
+}
+
+}  // namespace
+
+ParticipantIdLease::ParticipantIdLease() {
+  std::lock_guard lock(lease_mutex());
+  auto& ids = leased_ids();
+  id_ = 0;
+  while (ids.contains(id_)) ++id_;
+  ids.insert(id_);
+}
+
+ParticipantIdLease::~ParticipantIdLease() {
+  std::lock_guard lock(lease_mutex());
+  leased_ids().erase(id_);
 }
 
 dds::DomainParticipantQos make_participant_qos(const DdsConfig& config,

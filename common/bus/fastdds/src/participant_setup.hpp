@@ -4,6 +4,7 @@
 // or unicast peers).
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <cstdint>
 #include <string>
 
 #include "cooperrisk/bus/dds_config.hpp"
@@ -23,6 +24,24 @@ inline constexpr std::uint32_t kUnicastPeerParticipants = 32;
 [[nodiscard]] eprosima::fastdds::dds::DomainParticipantQos make_participant_qos(
     const DdsConfig& config, const std::string& node_name,
     eprosima::fastdds::dds::DomainParticipantQos base);
+
+/// The participant id of one of this process's participants: the smallest id no other
+/// live lease holds, released on destruction. Fast DDS 2.9.1 numbers a process's
+/// participants 0, 1, 2, ... and never reuses an id, and an id fixes the discovery port,
+/// so after kUnicastPeerParticipants participants over a process's life (a test
+/// process, a node that re-creates its bus) unicast peers no longer find the new ones.
+/// Thread-safe (one process-wide registry).
+class ParticipantIdLease {
+ public:
+  ParticipantIdLease();
+  ~ParticipantIdLease();
+  ParticipantIdLease(const ParticipantIdLease&) = delete;
+  ParticipantIdLease& operator=(const ParticipantIdLease&) = delete;
+  [[nodiscard]] std::int32_t id() const { return id_; }
+
+ private:
+  std::int32_t id_;
+};
 
 /// IPv4 address of `name_or_address`: a dotted address is returned as is, an
 /// interface name ("lo", "eth0") is looked up with getifaddrs. Throws when none.
