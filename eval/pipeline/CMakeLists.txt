@@ -15,5 +15,6 @@ target_include_directories(cooperrisk_planning_run PUBLIC include)
 target_link_libraries(cooperrisk_planning_run
   PUBLIC cooperrisk_perception_pipeline cooperrisk_planner_node cooperrisk_metrics
          cooperrisk_risk_node  # planning_node_configs(): RiskNodeConfig
-  PRIVATE cooperrisk_prediction_registry cooperrisk_planner_scenario
+         cooperrisk_prediction_data  # fused_samples(): PredictionSample
+  PRIVATE cooperrisk_assignment cooperrisk_prediction_registry cooperrisk_planner_scenario
           cooperrisk_core cooperrisk_warnings)

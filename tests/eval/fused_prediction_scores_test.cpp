@@ -1,7 +1,8 @@
 // Ground-truth futures of a planning run's ticks and the prediction metrics of its fused
 // view on a hand-built run: the ego and out-of-range objects left out, a vanished object's
 // steps invalid, the ego frame's rotation applied, a perfect prediction scoring minADE 0
-// and EPA 1, frames whose horizon passes the run's end not scored.
+// and EPA 1, frames whose horizon passes the run's end not scored; the fused view's
+// samples (tracks matched to ground-truth futures) at the sample times only.
 #include "cooperrisk/eval/fused_prediction_scores.hpp"
 
 #include <gtest/gtest.h>
@@ -127,6 +128,61 @@ TEST(FusedPredictionScoresTest, PerfectPredictionOfTheFusedTrack) {
   // Ground truth with a full future: object 2 only (object 4 vanishes), a hit: EPA 1.
   EXPECT_EQ(m.epa_counts.ground_truth, 1U);
   EXPECT_DOUBLE_EQ(*m.epa, 1.0);
+}
+
+// The fused view of every tick (ego cav1 at its true pose): a track on object 2, 0.5 m
+// off (noise), one on object 4 (whose future leaves the data), a false positive 3 m from
+// anything, and one on object 2's far side beyond the 2 m gate.
+std::vector<ViewRecord> fused_ticks() {
+  std::vector<ViewRecord> out;
+  for (const msg::GroundTruth& g : truth()) {
+    ViewRecord v;
+    v.truth = g;
+    msg::FusedObjects& view = v.objects["cav1"];
+    view.ego_id = "cav1";
+    view.stamp_ns = g.stamp_ns;
+    view.ego_pose = {g.objects[0].box.x_m, 0.0, 0.0, 0.0, 0.0, 0.0};
+    const auto track = [&](std::uint32_t id, double x, double y) {
+      msg::TrackedObject t;
+      t.track_id = id;
+      t.box.x_m = x - view.ego_pose.x_m;
+      t.box.y_m = y;
+      t.box.length_m = 4.0;
+      t.box.width_m = 2.0;
+      view.objects.push_back(t);
+    };
+    track(21, g.objects[1].box.x_m + 0.5, 0.0);
+    if (g.objects.size() > 3) track(41, 0.0, 5.0);
+    track(90, g.objects[1].box.x_m, 3.0);
+    out.push_back(v);
+  }
+  return out;
+}
+
+TEST(FusedSamplesTest, TracksMatchedToFullFuturesAtTheSampleTimes) {
+  const auto samples = fused_samples(fused_ticks());
+  // Sample times 2.0 s + n 0.5 s: the 3 s future of every one of them passes the data's
+  // end (3.9 s), so no future is whole and no sample is made.
+  EXPECT_TRUE(samples.empty());
+  SampleConfig short_history;
+  short_history.history_length_s = 0.0;
+  const auto early = fused_samples(fused_ticks(), short_history);
+  // t = 0, 0.5 (the future to 3.0 / 3.5 s is inside the data); from 1.0 s it is not.
+  ASSERT_EQ(early.size(), 2U);
+  for (std::size_t n = 0; n < early.size(); ++n) {
+    const PredictionSample& s = early[n];
+    EXPECT_NEAR(s.t_s, 0.5 * static_cast<double>(n), 1e-9);
+    EXPECT_EQ(s.ego_id, "cav1");
+    // Only the track on object 2: object 4's future has invalid steps, track 90 is 3 m
+    // from object 2 (beyond the gate) and from everything else.
+    ASSERT_EQ(s.objects.size(), 1U) << n;
+    EXPECT_EQ(s.objects[0].track_id, 21U);
+    EXPECT_EQ(s.futures[0].object_id, 2U);
+    // The track keeps its own (noisy) box; the future is the truth in the ego frame.
+    EXPECT_NEAR(s.objects[0].box.x_m - s.futures[0].box.x_m, 0.5, 1e-9);
+    ASSERT_EQ(s.futures[0].steps.size(), 6U);
+    EXPECT_NEAR(s.futures[0].steps.back().x_m, s.futures[0].box.x_m + 15.0, 1e-9);
+  }
 }
 
 }  // namespace

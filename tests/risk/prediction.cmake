@@ -56,7 +56,7 @@ if(TARGET cooperrisk_train)
                        SOURCES ${CMAKE_CURRENT_LIST_DIR}/prediction_train_smoke_test.cpp
                                ${CMAKE_CURRENT_LIST_DIR}/prediction_train_overlap_test.cpp
                        LIBRARIES cooperrisk_train cooperrisk_prediction_registry cooperrisk_core
-                                 cooperrisk_geometry)
+                                 cooperrisk_geometry cooperrisk_io)
   target_compile_definitions(prediction_train_smoke_test PRIVATE
     COOPERRISK_MODEL_SUITE_DIR="${PROJECT_SOURCE_DIR}/deploy/models")
 endif()

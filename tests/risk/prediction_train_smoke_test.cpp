@@ -5,10 +5,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
 #include "cooperrisk/core/config.hpp"
+#include "cooperrisk/io/commonroad.hpp"
+#include "cooperrisk/io/tracks_csv.hpp"
 #include "cooperrisk/prediction/registry.hpp"
 #include "trainer.hpp"
 #include "training_data.hpp"
@@ -121,6 +124,59 @@ TEST_F(SmokeData, TheJointLossTakesItsExtraTermsForTheJointModelOnly) {
       }
     }
   }
+}
+
+// Histories with detector and tracker noise: the fusion server's tracks of the world's
+// agents, matched to ground-truth futures. Different data from the ground-truth samples of
+// the same world, labelled apart (so a cache of one is never taken for the other), and
+// every object near its future's start (the 2 m matching gate).
+TEST(TrainingData, FusedHistoriesComeFromTheFusionServersTracks) {
+  const std::string dir = COOPERRISK_MODEL_SUITE_DIR;
+  const auto worlds = suite_worlds(dir + "/smoke_train.yaml");
+  const Dataset gt = build_dataset(worlds, 8.0, {});
+  const Dataset v2x = build_dataset(worlds, 8.0, {}, fusion::PerceptionMode::kV2x);
+  ASSERT_GT(v2x.objects(), 20);
+  ASSERT_EQ(v2x.worlds.size(), 1U);
+  EXPECT_EQ(v2x.worlds[0], worlds[0].label + "@v2x");
+  EXPECT_EQ(gt.worlds[0], worlds[0].label);
+  EXPECT_NE(v2x.scene, gt.scene);
+  for (std::int64_t a = 0; a < v2x.objects(); ++a) {
+    const float* f = &v2x.future[static_cast<std::size_t>(a) * 12];
+    for (int k = 0; k < 12; ++k) ASSERT_TRUE(std::isfinite(f[k])) << a;
+    // 0.5 s after a track within 2 m of the object: at most 2 m + 0.5 s x 20 m/s away.
+    EXPECT_LT(std::hypot(f[0], f[1]), 2.0 + 0.5 * 20.0) << a;
+  }
+}
+
+// Recordings join the training worlds: a CommonRoad file, and a tracks CSV file scene by
+// scene (the same recording gives the same objects); a file that does not read is named.
+TEST(TrainingData, RecordingsJoinTheTrainingWorlds) {
+  const std::string sample = std::string(COOPERRISK_MODEL_SUITE_DIR) +
+                             "/../data/commonroad/USA_Peach-4_8_T-1.xml";
+  const auto xml = recorded_worlds({sample}, {});
+  ASSERT_EQ(xml.size(), 1U);
+  EXPECT_EQ(xml[0].label, "USA_Peach-4_8_T-1.xml");
+  const Dataset from_xml = build_dataset(xml, 0.0, {}, fusion::PerceptionMode::kV2x);
+  ASSERT_GT(from_xml.objects(), 0);
+  EXPECT_EQ(from_xml.worlds[0], "USA_Peach-4_8_T-1.xml");  // recordings: ground truth
+
+  const auto scenario = io::read_commonroad_file(sample);
+  ASSERT_TRUE(scenario.ok()) << scenario.error;
+  const auto tmp = fs::temp_directory_path() / "cooperrisk_train_peachtree.csv";
+  ASSERT_TRUE(io::write_tracks_csv_file(tmp.string(), io::tracks_from_commonroad(*scenario.value)).ok());
+  const auto csv = recorded_worlds({}, {tmp.string()});
+  ASSERT_EQ(csv.size(), 1U);
+  EXPECT_EQ(build_dataset(csv, 0.0, {}).objects(), from_xml.objects());
+
+  std::ofstream(tmp) << "not,a,tracks,file\n";
+  try {
+    (void)recorded_worlds({}, {tmp.string()});
+    ADD_FAILURE() << "a broken tracks CSV was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(tmp.filename().string()), std::string::npos) << e.what();
+  }
+  fs::remove(tmp);
+  EXPECT_THROW((void)recorded_worlds({"/no/such/file.xml"}, {}), std::invalid_argument);
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, TrainSmokeTest,

@@ -12,6 +12,7 @@ add_library(cooperrisk_train STATIC src/footprint_overlap.cpp src/lstm_task.cpp 
 target_include_directories(cooperrisk_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cooperrisk_train
   PUBLIC ${TORCH_LIBRARIES} cooperrisk_prediction_learned
+         cooperrisk_planning_run  # training data with the fusion server's tracks
   PRIVATE cooperrisk_prediction_data cooperrisk_world cooperrisk_core cooperrisk_warnings)
 # libtorch's headers do not compile cleanly under -Wshadow/-Wpedantic: mark them system.
 target_include_directories(cooperrisk_train SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})

@@ -5,6 +5,8 @@
 #include <map>
 #include <numbers>
 
+#include "cooperrisk/assignment/assignment.hpp"
+
 namespace cooperrisk::eval {
 namespace {
 
@@ -91,6 +93,56 @@ std::vector<GroundTruthFuture> ground_truth_futures(const std::vector<msg::Groun
       f.steps.push_back(p);
     }
     out.push_back(std::move(f));
+  }
+  return out;
+}
+
+std::vector<PredictionSample> fused_samples(const std::vector<ViewRecord>& ticks,
+                                            const SampleConfig& config, double match_distance_m) {
+  std::vector<PredictionSample> out;
+  if (ticks.empty()) return out;
+  std::vector<msg::GroundTruth> truth;
+  truth.reserve(ticks.size());
+  for (const ViewRecord& r : ticks) truth.push_back(r.truth);
+  const FutureSpec spec{config.future_steps, config.future_period_s};
+  const EvaluationRange range{-config.range_x_m, config.range_x_m, -config.range_y_m,
+                              config.range_y_m};
+  const auto first_ns = truth.front().stamp_ns;
+  const auto period_ns = std::llround(config.sample_period_s * 1e9);
+  const auto history_ns = std::llround(config.history_length_s * 1e9);
+  for (std::size_t tick = 0; tick < ticks.size(); ++tick) {
+    const std::int64_t since = truth[tick].stamp_ns - first_ns - history_ns;
+    if (since < -kStampToleranceNs || period_ns <= 0) continue;
+    const std::int64_t off = (since + kStampToleranceNs) % period_ns;
+    if (off > 2 * kStampToleranceNs) continue;
+    for (const auto& [ego, view] : ticks[tick].objects) {
+      const auto futures = ground_truth_futures(truth, tick, ego, view.ego_pose, range, spec);
+      std::vector<double> costs(view.objects.size() * futures.size(), assignment::kForbidden);
+      for (std::size_t r = 0; r < view.objects.size(); ++r) {
+        for (std::size_t c = 0; c < futures.size(); ++c) {
+          const auto& f = futures[c];
+          if (!std::all_of(f.steps.begin(), f.steps.end(),
+                           [](const FuturePoint& p) { return p.valid; }))
+            continue;
+          costs[r * futures.size() + c] = std::hypot(view.objects[r].box.x_m - f.box.x_m,
+                                                     view.objects[r].box.y_m - f.box.y_m);
+        }
+      }
+      const assignment::Assignment match =
+          assignment::solve(costs, view.objects.size(), futures.size(), match_distance_m);
+      PredictionSample sample;
+      sample.t_s = static_cast<double>(truth[tick].stamp_ns) * 1e-9;
+      sample.stamp_ns = view.stamp_ns;
+      sample.ego_id = ego;
+      sample.ego_pose = view.ego_pose;
+      for (std::size_t r = 0; r < view.objects.size(); ++r) {
+        const int c = match.row_to_col[r];
+        if (c < 0) continue;
+        sample.objects.push_back(view.objects[r]);
+        sample.futures.push_back(futures[static_cast<std::size_t>(c)]);
+      }
+      if (!sample.objects.empty()) out.push_back(std::move(sample));
+    }
   }
   return out;
 }

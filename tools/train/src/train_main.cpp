@@ -7,8 +7,12 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
+#include "cooperrisk/core/enum_name.hpp"
 #include "trainer.hpp"
 #include "training_data.hpp"
 
@@ -16,30 +20,45 @@ namespace {
 
 using cooperrisk::train::Dataset;
 
+using cooperrisk::fusion::PerceptionMode;
+using cooperrisk::train::WorldSpec;
+
 struct DataOptions {
   std::string train_suite;
   std::string val_suite;
+  std::vector<std::string> train_commonroad;
+  std::vector<std::string> train_tracks_csv;
   std::string cache_dir;
   double duration_s = 0.0;
+  PerceptionMode histories = PerceptionMode::kGroundTruth;
 };
 
-Dataset data_of(const std::string& suite, const std::string& cache, double duration,
-                const char* what) {
+// The data of `worlds`: from `cache` when it holds exactly these worlds (with these
+// histories), else built (and cached).
+Dataset data_of(const std::vector<WorldSpec>& worlds, const std::string& cache, double duration,
+                PerceptionMode histories, const char* what) {
+  std::vector<std::string> labels;
+  for (const WorldSpec& w : worlds) labels.push_back(cooperrisk::train::data_label(w, histories));
   Dataset d;
   if (!cache.empty() && cooperrisk::train::load_dataset(cache, d)) {
-    std::fprintf(stderr, "%s data: %s (cached, %zu worlds, %lld scenes, %lld objects)\n", what,
-                 cache.c_str(), d.worlds.size(), static_cast<long long>(d.scenes()),
-                 static_cast<long long>(d.objects()));
-    return d;
+    if (d.worlds == labels) {
+      std::fprintf(stderr, "%s data: %s (cached, %zu worlds, %lld scenes, %lld objects)\n", what,
+                   cache.c_str(), d.worlds.size(), static_cast<long long>(d.scenes()),
+                   static_cast<long long>(d.objects()));
+      return d;
+    }
+    std::fprintf(stderr, "%s data: %s holds other worlds, rebuilding it\n", what, cache.c_str());
   }
   const auto start = std::chrono::steady_clock::now();
-  const auto worlds = cooperrisk::train::suite_worlds(suite);
   // The per-world count only on a terminal: in a log it would be one line of \r-joined
   // counts.
   const bool tty = ::isatty(STDERR_FILENO) == 1;
-  d = cooperrisk::train::build_dataset(worlds, duration, [&](std::size_t done, std::size_t n) {
-    if (tty) std::fprintf(stderr, "\r%s data: world %zu/%zu", what, done, n);
-  });
+  d = cooperrisk::train::build_dataset(
+      worlds, duration,
+      [&](std::size_t done, std::size_t n) {
+        if (tty) std::fprintf(stderr, "\r%s data: world %zu/%zu", what, done, n);
+      },
+      histories);
   std::fprintf(stderr, "%s%s data: %zu worlds, %lld scenes, %lld objects (%.0f s)\n",
                tty ? "\r" : "", what, d.worlds.size(), static_cast<long long>(d.scenes()),
                static_cast<long long>(d.objects()),
@@ -65,6 +84,20 @@ int main(int argc, char** argv) {
   app.add_option("--val-suite", data.val_suite, "scenario suite of the validation worlds")
       ->required()
       ->check(CLI::ExistingFile);
+  app.add_option("--train-commonroad", data.train_commonroad,
+                 "CommonRoad XML files added to the training worlds (repeatable)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--train-tracks-csv", data.train_tracks_csv,
+                 "tracks CSV files whose every scene is added to the training worlds (repeatable)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--histories", data.histories,
+                 "gt (ground truth), or v2x / single: the fusion server's tracks of the "
+                 "scenario's agents (detector and tracker noise)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, PerceptionMode>{{"gt", PerceptionMode::kGroundTruth},
+                                                {"v2x", PerceptionMode::kV2x},
+                                                {"single", PerceptionMode::kSingle}},
+          CLI::ignore_case));
   app.add_option("--duration", data.duration_s, "seconds of each world (default: scenario's)");
   app.add_option("--cache-dir", data.cache_dir, "keep the samples here (train.st, val.st)");
   app.add_option("--seed", o.seed, "seed of initialisation and shuffling");
@@ -101,14 +134,21 @@ int main(int argc, char** argv) {
     const auto cache = [&](const char* f) {
       return data.cache_dir.empty() ? std::string() : data.cache_dir + "/" + f;
     };
-    const Dataset train =
-        data_of(data.train_suite, cache("train.safetensors"), data.duration_s, "train");
-    const Dataset val = data_of(data.val_suite, cache("val.safetensors"), data.duration_s, "val");
+    auto train_all = train_worlds;
+    for (auto& w : cooperrisk::train::recorded_worlds(data.train_commonroad, data.train_tracks_csv)) {
+      train_all.push_back(std::move(w));
+    }
+    const Dataset train = data_of(train_all, cache("train.safetensors"), data.duration_s,
+                                  data.histories, "train");
+    const Dataset val =
+        data_of(val_worlds, cache("val.safetensors"), data.duration_s, data.histories, "val");
     const auto report = cooperrisk::train::train_model(o, train, val);
     nlohmann::json j;
     j["model"] = o.model;
     j["out"] = o.out;
     j["seed"] = o.seed;
+    j["histories"] = std::string(cooperrisk::enum_name(data.histories));
+    j["train_worlds"] = train.worlds;
     if (o.model == "cooperrisk") {
       j["object_loss_weight"] = o.object_loss_weight;
       j["overlap_loss_weight"] = o.overlap_loss_weight;

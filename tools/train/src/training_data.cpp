@@ -1,9 +1,13 @@
 #include "training_data.hpp"
 
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include "cooperrisk/core/config.hpp"
+#include "cooperrisk/core/enum_name.hpp"
+#include "cooperrisk/eval/fused_prediction_scores.hpp"
+#include "cooperrisk/eval/perception_pipeline.hpp"
 #include "cooperrisk/eval/prediction_samples.hpp"
 #include "cooperrisk/prediction/learned_features.hpp"
 #include "cooperrisk/prediction/safetensors.hpp"
@@ -21,10 +25,35 @@ std::vector<WorldSpec> suite_worlds(const std::string& suite_path) {
     const std::string path = (dir / entry.scenario).lexically_normal().string();
     const auto base = config::load_file<sim::ScenarioConfig>(path);
     for (const std::uint64_t seed : entry.seeds) {
-      worlds.push_back({path, seed, base.name + "#" + std::to_string(seed)});
+      worlds.push_back({path, seed, base.name + "#" + std::to_string(seed), std::nullopt});
     }
   }
   if (worlds.empty()) throw std::invalid_argument(suite_path + ": no worlds");
+  return worlds;
+}
+
+std::vector<WorldSpec> recorded_worlds(const std::vector<std::string>& commonroad,
+                                       const std::vector<std::string>& tracks_csv) {
+  std::vector<WorldSpec> worlds;
+  const auto name_of = [](const std::string& path) {
+    return std::filesystem::path(path).filename().string();
+  };
+  for (const std::string& file : commonroad) {
+    if (!std::filesystem::is_regular_file(file)) {
+      throw std::invalid_argument(file + ": no such CommonRoad file");
+    }
+    worlds.push_back(
+        {file, 0, name_of(file), eval::replay_scenario(sim::WorldKind::kCommonRoad, file)});
+  }
+  for (const std::string& file : tracks_csv) {
+    std::string error;
+    const auto scenes = eval::tracks_csv_scenes(file, &error);
+    if (scenes.empty()) throw std::invalid_argument(error.empty() ? file + ": no scene" : error);
+    for (const std::string& scene : scenes) {
+      worlds.push_back({file, 0, name_of(file) + ":" + scene,
+                        eval::replay_scenario(sim::WorldKind::kTracksCsv, file, scene)});
+    }
+  }
   return worlds;
 }
 
@@ -65,23 +94,64 @@ void append_sample(const eval::PredictionSample& s, Dataset& d) {
 
 }  // namespace
 
+std::string data_label(const WorldSpec& world, fusion::PerceptionMode histories) {
+  if (world.replay || histories == fusion::PerceptionMode::kGroundTruth) return world.label;
+  return world.label + "@" + std::string(enum_name(histories));
+}
+
+namespace {
+
+// The samples of one generated world with the fusion server's tracks as histories.
+std::vector<eval::PredictionSample> fused_world_samples(const WorldSpec& spec,
+                                                        const sim::ScenarioConfig& config,
+                                                        double duration_s,
+                                                        fusion::PerceptionMode mode) {
+  eval::PipelineSettings settings;
+  settings.scenario_file = spec.scenario_path;
+  settings.scenario = config;
+  settings.duration_s = duration_s;
+  settings.fusions = {eval::fusion_named("fusion", mode)};
+  const eval::PipelineResult run = eval::run_pipeline(settings);
+  return eval::fused_samples(run.ticks.at("fusion"));
+}
+
+}  // namespace
+
 Dataset build_dataset(const std::vector<WorldSpec>& worlds, double duration_s,
-                      const std::function<void(std::size_t, std::size_t)>& progress) {
+                      const std::function<void(std::size_t, std::size_t)>& progress,
+                      fusion::PerceptionMode histories) {
   Dataset d;
   for (std::size_t w = 0; w < worlds.size(); ++w) {
     const WorldSpec& spec = worlds[w];
-    auto config = config::load_file<sim::ScenarioConfig>(spec.scenario_path);
-    config.seed = spec.seed;
-    std::string error;
-    const auto world = sim::make_world(config, spec.scenario_path, &error);
-    if (world == nullptr) throw std::runtime_error(spec.label + ": " + error);
-    const double duration = duration_s > 0.0 ? duration_s : config.duration_s;
-    const eval::SampleSet set = eval::extract_samples(*world, duration);
-    if (!set.ok()) throw std::runtime_error(spec.label + ": " + set.error);
-    for (const auto& sample : set.samples) {
+    sim::ScenarioConfig config;
+    double duration = duration_s;
+    if (spec.replay) {
+      config = *spec.replay;
+      if (duration <= 0.0) duration = std::numeric_limits<double>::infinity();
+    } else {
+      config = config::load_file<sim::ScenarioConfig>(spec.scenario_path);
+      config.seed = spec.seed;
+      if (duration <= 0.0) duration = config.duration_s;
+    }
+    std::vector<eval::PredictionSample> samples;
+    if (!spec.replay && histories != fusion::PerceptionMode::kGroundTruth) {
+      try {
+        samples = fused_world_samples(spec, config, duration, histories);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(spec.label + ": " + e.what());
+      }
+    } else {
+      std::string error;
+      const auto world = sim::make_world(config, spec.scenario_path, &error);
+      if (world == nullptr) throw std::runtime_error(spec.label + ": " + error);
+      eval::SampleSet set = eval::extract_samples(*world, duration);
+      if (!set.ok()) throw std::runtime_error(spec.label + ": " + set.error);
+      samples = std::move(set.samples);
+    }
+    for (const auto& sample : samples) {
       if (!sample.objects.empty()) append_sample(sample, d);
     }
-    d.worlds.push_back(spec.label);
+    d.worlds.push_back(data_label(spec, histories));
     if (progress) progress(w + 1, worlds.size());
   }
   return d;

@@ -19,8 +19,10 @@
 #include <string>
 #include <vector>
 
+#include "cooperrisk/eval/perception_pipeline.hpp"
 #include "cooperrisk/eval/planning_run.hpp"
 #include "cooperrisk/eval/prediction_metrics.hpp"
+#include "cooperrisk/eval/prediction_samples.hpp"
 
 namespace cooperrisk::eval {
 
@@ -34,6 +36,19 @@ struct FutureSpec {
 [[nodiscard]] std::vector<GroundTruthFuture> ground_truth_futures(
     const std::vector<msg::GroundTruth>& truth, std::size_t tick, const std::string& ego_id,
     const msg::Pose3& ego_pose, const EvaluationRange& range, const FutureSpec& spec = {});
+
+/// Prediction samples of the fused view (training data with detector and tracker noise,
+/// cooperrisk-train --perception): at every tick of `ticks` (one fusion node's records)
+/// whose stamp is `history_length_s` + n x `sample_period_s` after the first tick (1 ms
+/// tolerance), one sample per ego view. Its objects are the view's tracks (the tracker's
+/// boxes, velocities and histories, the predictor's real input) that one optimal
+/// assignment on current positions (pairs beyond `match_distance_m` forbidden, as the
+/// metrics match) pairs with a ground-truth future (ground_truth_futures, range of the
+/// view's ego frame) whose every step is valid; futures = those matches. Unmatched tracks
+/// (false positives) and unmatched ground truth are left out; views left empty too.
+[[nodiscard]] std::vector<PredictionSample> fused_samples(const std::vector<ViewRecord>& ticks,
+                                                          const SampleConfig& config = {},
+                                                          double match_distance_m = 2.0);
 
 /// The metrics of every scored frame of `result` (fusion node "fusion").
 [[nodiscard]] PredictionMetrics score_fused_predictions(const PlanningResult& result,
