@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -90,16 +91,14 @@ int main(int argc, char** argv) {
   app.add_option("--train-tracks-csv", data.train_tracks_csv,
                  "tracks CSV files whose every scene is added to the training worlds (repeatable)")
       ->check(CLI::ExistingFile);
-  app.add_option("--histories", data.histories,
-                 "gt (ground truth), or v2x / single: the fusion server's tracks of the "
-                 "scenario's agents (detector and tracker noise)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, PerceptionMode>{{"gt", PerceptionMode::kGroundTruth},
-                                                {"v2x", PerceptionMode::kV2x},
-                                                {"single", PerceptionMode::kSingle}},
-          CLI::ignore_case));
+  std::string histories = "gt";
+  app.add_option("--histories", histories,
+                 "gt (ground truth, default), or v2x / single: the fusion server's tracks of "
+                 "the scenario's agents in that mode (detector and tracker noise)")
+      ->check(CLI::IsMember({"gt", "v2x", "single"}));
   app.add_option("--duration", data.duration_s, "seconds of each world (default: scenario's)");
-  app.add_option("--cache-dir", data.cache_dir, "keep the samples here (train.st, val.st)");
+  app.add_option("--cache-dir", data.cache_dir,
+                 "keep the samples here (train[_v2x|_single].safetensors, val[...]); made if missing");
   app.add_option("--seed", o.seed, "seed of initialisation and shuffling");
   app.add_option("--epochs", o.epochs, "epochs at most");
   app.add_option("--max-minutes", o.max_minutes, "wall-time budget");
@@ -124,6 +123,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-progress", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
   o.progress = !quiet;
+  data.histories = histories == "v2x"      ? PerceptionMode::kV2x
+                   : histories == "single" ? PerceptionMode::kSingle
+                                           : PerceptionMode::kGroundTruth;
   try {
     const auto train_worlds = cooperrisk::train::suite_worlds(data.train_suite);
     const auto val_worlds = cooperrisk::train::suite_worlds(data.val_suite);
@@ -131,17 +133,22 @@ int main(int argc, char** argv) {
       std::cerr << "cooperrisk-train: " << e << "\n";
       return 2;
     }
+    if (!data.cache_dir.empty()) std::filesystem::create_directories(data.cache_dir);
+    const std::string suffix = data.histories == PerceptionMode::kGroundTruth
+                                   ? std::string()
+                                   : "_" + std::string(cooperrisk::enum_name(data.histories));
     const auto cache = [&](const char* f) {
-      return data.cache_dir.empty() ? std::string() : data.cache_dir + "/" + f;
+      return data.cache_dir.empty() ? std::string()
+                                    : data.cache_dir + "/" + f + suffix + ".safetensors";
     };
     auto train_all = train_worlds;
     for (auto& w : cooperrisk::train::recorded_worlds(data.train_commonroad, data.train_tracks_csv)) {
       train_all.push_back(std::move(w));
     }
-    const Dataset train = data_of(train_all, cache("train.safetensors"), data.duration_s,
+    const Dataset train = data_of(train_all, cache("train"), data.duration_s,
                                   data.histories, "train");
     const Dataset val =
-        data_of(val_worlds, cache("val.safetensors"), data.duration_s, data.histories, "val");
+        data_of(val_worlds, cache("val"), data.duration_s, data.histories, "val");
     const auto report = cooperrisk::train::train_model(o, train, val);
     nlohmann::json j;
     j["model"] = o.model;
