@@ -128,10 +128,10 @@ INSTANTIATE_TEST_SUITE_P(
     Registered, ShippedLearned,
     ::testing::Values(Shipped{"lstm", "lstm", ""}, Shipped{"cooperrisk", "cooperrisk", ""},
                       Shipped{"cooperrisk_marginal", "cooperrisk_marginal", ""},
-                      // The joint model trained with the per-object term (docs/models.md).
-                      Shipped{"cooperrisk_object_loss", "cooperrisk",
+                      // The joint model trained with the paper's loss alone (docs/models.md).
+                      Shipped{"cooperrisk_paper_loss", "cooperrisk",
                               std::string("weights_file: ") + kModelDir +
-                                  "/cooperrisk_object_loss.safetensors"}),
+                                  "/cooperrisk_paper_loss.safetensors"}),
     [](const ::testing::TestParamInfo<Shipped>& p) { return std::string(p.param.label); });
 
 }  // namespace
