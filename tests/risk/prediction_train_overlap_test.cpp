@@ -10,6 +10,7 @@
 
 #include "cooperrisk/geometry/bev_iou.hpp"
 #include "footprint_overlap.hpp"
+#include "training_data.hpp"
 
 namespace cooperrisk::train {
 namespace {
@@ -180,6 +181,54 @@ TEST(MotionHeading, FollowsTheMeansAndHoldsWhereTheyStand) {
     EXPECT_NEAR(h[k][0].item<double>(), want[static_cast<std::size_t>(k)][0], 1e-6) << k;
     EXPECT_NEAR(h[k][1].item<double>(), want[static_cast<std::size_t>(k)][1], 1e-6) << k;
   }
+}
+
+// The ego-frame transform, hand-computed: car A stands at the ego's origin heading +x; car
+// B starts at (0, -10) heading +y and drives 9 m forward in its own frame, to (0, -1),
+// across A's middle. Rotated the wrong way B would end at (0, -19), touching nothing.
+TEST(MeanFootprintOverlap, TurnsEachObjectsFutureIntoTheEgoFrame) {
+  auto history = torch::zeros({1, 2, 5, 13});
+  history.index_put_({0, torch::indexing::Slice(), 4, 8}, 4.8F / 5.0F);
+  history.index_put_({0, torch::indexing::Slice(), 4, 9}, 1.85F / 5.0F);
+  const auto scene = torch::tensor({0.0F, 0.0F, 1.0F, 0.0F, 0.0F, -10.0F / 50.0F, 0.0F, 1.0F})
+                         .reshape({1, 2, 4});
+  const auto mu = torch::tensor({0.0F, 0.0F, 9.0F, 0.0F}).reshape({1, 2, 1, 1, 2});
+  const auto valid = torch::ones({1, 2}, torch::kBool);
+  // A's discs at x = -1.475, 0, 1.475 (y = 0); B's at y = -2.475, -1, 0.475 (x = 0).
+  const auto depth = [](double dx, double dy) { return std::max(0.0, 1.85 - std::hypot(dx, dy)); };
+  double want = 0.0;
+  for (const double ax : {-1.475, 0.0, 1.475}) {
+    for (const double by : {-2.475, -1.0, 0.475}) want += std::pow(depth(ax, by), 2);
+  }
+  EXPECT_NEAR(mean_footprint_overlap(history, scene, mu, valid).item<double>(), want, 1e-4);
+  EXPECT_GT(want, 2.5);
+}
+
+// The training term on real scenes, through the agent-frame -> ego-frame transform the
+// trainer uses: the ground-truth futures of the smoke world never overlap (0), while the
+// same futures with every object moved to the ego's origin do.
+TEST(MeanFootprintOverlap, GroundTruthFuturesCostNothingAndPiledUpObjectsDo) {
+  const auto worlds = suite_worlds(std::string(COOPERRISK_MODEL_SUITE_DIR) + "/smoke_train.yaml");
+  const Dataset d = build_dataset(worlds, 8.0, {});
+  int scenes_with_pairs = 0;
+  for (std::int64_t s = 0; s < d.scenes(); ++s) {
+    const auto begin = d.scene_begin[static_cast<std::size_t>(s)];
+    const auto n = d.scene_begin[static_cast<std::size_t>(s) + 1] - begin;
+    if (n < 2) continue;
+    ++scenes_with_pairs;
+    const auto rows = [&](const std::vector<float>& v, std::int64_t width) {
+      return torch::tensor(std::vector<float>(v.begin() + begin * width, v.begin() + (begin + n) * width));
+    };
+    const auto history = rows(d.history, 5 * 13).reshape({1, n, 5, 13});
+    auto scene = rows(d.scene, 4).reshape({1, n, 4});
+    const auto mu = rows(d.future, 12).reshape({1, n, 1, 6, 2});
+    const auto valid = torch::ones({1, n}, torch::kBool);
+    EXPECT_LT(mean_footprint_overlap(history, scene, mu, valid).item<double>(), 1e-6) << "scene " << s;
+    scene.select(-1, 0).zero_();
+    scene.select(-1, 1).zero_();
+    EXPECT_GT(mean_footprint_overlap(history, scene, mu, valid).item<double>(), 0.0) << "scene " << s;
+  }
+  EXPECT_GT(scenes_with_pairs, 3);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "footprint_overlap.hpp"
 
+#include "cooperrisk/prediction/learned_features.hpp"
+
 namespace cooperrisk::train {
 
 torch::Tensor footprint_overlap(const torch::Tensor& centre, const torch::Tensor& heading,
@@ -53,6 +55,27 @@ torch::Tensor motion_heading(const torch::Tensor& mu, double min_step_m) {
     previous = here;
   }
   return torch::stack(out, -2);
+}
+
+torch::Tensor mean_footprint_overlap(const torch::Tensor& history, const torch::Tensor& scene,
+                                     const torch::Tensor& mu, const torch::Tensor& valid) {
+  using namespace prediction::learned;
+  const auto b = mu.size(0);
+  const auto n = mu.size(1);
+  const auto at = [&](int k) { return scene.select(-1, k).view({b, n, 1, 1}); };
+  const auto c = at(2);
+  const auto s = at(3);
+  const auto rotate = [&](const torch::Tensor& v) {
+    const auto vx = v.select(-1, 0);
+    const auto vy = v.select(-1, 1);
+    return torch::stack({c * vx - s * vy, s * vx + c * vy}, -1);
+  };
+  const auto origin = torch::stack({at(0), at(1)}, -1) * kScenePositionScale;
+  const auto centre = rotate(mu) + origin;
+  const auto heading = rotate(motion_heading(mu, kMinTravelForHeadingM));
+  const auto now = history.select(2, kHistorySteps - 1);  // B N kStepFeatures
+  return footprint_overlap(centre, heading, now.select(-1, 8) * kSizeScale,
+                           now.select(-1, 9) * kSizeScale, valid);
 }
 
 }  // namespace cooperrisk::train

@@ -32,4 +32,14 @@ namespace cooperrisk::train {
 /// differentiable (detached).
 [[nodiscard]] torch::Tensor motion_heading(const torch::Tensor& mu, double min_step_m);
 
+/// footprint_overlap of predicted means `mu` (B x N x M x T x 2, each object's agent frame,
+/// learned_features.hpp) of a batch of scenes: the means and their motion headings
+/// (motion_heading, kMinTravelForHeadingM) turned into the ego frame by the scene features
+/// (B x N x kSceneFeatures), the sizes taken from the current history step (B x N x
+/// kHistorySteps x kStepFeatures). `valid`: B x N (bool).
+[[nodiscard]] torch::Tensor mean_footprint_overlap(const torch::Tensor& history,
+                                                   const torch::Tensor& scene,
+                                                   const torch::Tensor& mu,
+                                                   const torch::Tensor& valid);
+
 }  // namespace cooperrisk::train

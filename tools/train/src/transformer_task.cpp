@@ -55,30 +55,6 @@ struct Padded {
   torch::Tensor history, scene, future, valid;  // B x N x ...
 };
 
-// footprint_overlap of the predicted means `mu` (B N M T 2, agent frames) of a padded
-// batch: means and headings rotated into the ego frame, sizes from the current history
-// step.
-torch::Tensor mean_footprint_overlap(const Padded& p, const torch::Tensor& mu) {
-  const auto b = mu.size(0);
-  const auto n = mu.size(1);
-  const auto at = [&](int k) { return p.scene.select(-1, k).view({b, n, 1, 1}); };
-  const auto x0 = at(0) * kScenePositionScale;
-  const auto y0 = at(1) * kScenePositionScale;
-  const auto c = at(2);
-  const auto s = at(3);
-  const auto rotate = [&](const torch::Tensor& v) {
-    const auto vx = v.select(-1, 0);
-    const auto vy = v.select(-1, 1);
-    return torch::stack({c * vx - s * vy, s * vx + c * vy}, -1);
-  };
-  const auto offset = rotate(mu);
-  const auto centre = offset + torch::stack({x0, y0}, -1);
-  const auto heading = rotate(motion_heading(mu, kMinTravelForHeadingM));
-  const auto now = p.history.select(2, kHistorySteps - 1);  // B N 13
-  return footprint_overlap(centre, heading, now.select(-1, 8) * kSizeScale,
-                           now.select(-1, 9) * kSizeScale, p.valid);
-}
-
 class TransformerTask final : public Task {
  public:
   TransformerTask(const TrainOptions& o, const Dataset& train, const Dataset& val, bool joint)
@@ -125,7 +101,7 @@ class TransformerTask final : public Task {
     const auto dense_err = (out.dense * kOutputScale - p.future).norm(2, -1).mean(-1);
     auto total = (nll_pos * w).sum() / count + ce + (dense_err * w).sum() / count / kOutputScale;
     if (overlap_loss_weight_ > 0.0) {
-      total = total + overlap_loss_weight_ * mean_footprint_overlap(p, g.mu).sum() / count;
+      total = total + overlap_loss_weight_ * mean_footprint_overlap(p.history, p.scene, g.mu, p.valid).sum() / count;
     }
     return total;
   }
