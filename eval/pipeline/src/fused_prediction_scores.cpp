@@ -100,7 +100,8 @@ std::vector<GroundTruthFuture> ground_truth_futures(const std::vector<msg::Groun
 std::vector<PredictionSample> fused_samples(const std::vector<ViewRecord>& ticks,
                                             const SampleConfig& config, double match_distance_m) {
   std::vector<PredictionSample> out;
-  if (ticks.empty()) return out;
+  const auto period_ns = std::llround(config.sample_period_s * 1e9);
+  if (ticks.empty() || period_ns <= 0) return out;
   std::vector<msg::GroundTruth> truth;
   truth.reserve(ticks.size());
   for (const ViewRecord& r : ticks) truth.push_back(r.truth);
@@ -108,11 +109,10 @@ std::vector<PredictionSample> fused_samples(const std::vector<ViewRecord>& ticks
   const EvaluationRange range{-config.range_x_m, config.range_x_m, -config.range_y_m,
                               config.range_y_m};
   const auto first_ns = truth.front().stamp_ns;
-  const auto period_ns = std::llround(config.sample_period_s * 1e9);
   const auto history_ns = std::llround(config.history_length_s * 1e9);
   for (std::size_t tick = 0; tick < ticks.size(); ++tick) {
     const std::int64_t since = truth[tick].stamp_ns - first_ns - history_ns;
-    if (since < -kStampToleranceNs || period_ns <= 0) continue;
+    if (since < -kStampToleranceNs) continue;
     const std::int64_t off = (since + kStampToleranceNs) % period_ns;
     if (off > 2 * kStampToleranceNs) continue;
     for (const auto& [ego, view] : ticks[tick].objects) {

@@ -7,7 +7,6 @@ namespace cooperrisk::train {
 torch::Tensor footprint_overlap(const torch::Tensor& centre, const torch::Tensor& heading,
                                 const torch::Tensor& length, const torch::Tensor& width,
                                 const torch::Tensor& valid) {
-  using torch::indexing::Slice;
   const auto b = centre.size(0);
   const auto n = centre.size(1);
   const auto m = centre.size(2);

@@ -123,9 +123,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-progress", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
   o.progress = !quiet;
-  data.histories = histories == "v2x"      ? PerceptionMode::kV2x
-                   : histories == "single" ? PerceptionMode::kSingle
-                                           : PerceptionMode::kGroundTruth;
+  for (const auto& [mode, name] : enum_names(PerceptionMode{})) {
+    if (name == histories) data.histories = mode;
+  }
   try {
     const auto train_worlds = cooperrisk::train::suite_worlds(data.train_suite);
     const auto val_worlds = cooperrisk::train::suite_worlds(data.val_suite);

@@ -38,7 +38,7 @@ struct FutureSpec {
     const msg::Pose3& ego_pose, const EvaluationRange& range, const FutureSpec& spec = {});
 
 /// Prediction samples of the fused view (training data with detector and tracker noise,
-/// cooperrisk-train --perception): at every tick of `ticks` (one fusion node's records)
+/// cooperrisk-train --histories): at every tick of `ticks` (one fusion node's records)
 /// whose stamp is `history_length_s` + n x `sample_period_s` after the first tick (1 ms
 /// tolerance), one sample per ego view. Its objects are the view's tracks (the tracker's
 /// boxes, velocities and histories, the predictor's real input) that one optimal
